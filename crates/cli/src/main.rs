@@ -1,0 +1,5 @@
+//! The `snell` command line.
+
+fn main() {
+    println!("snell");
+}

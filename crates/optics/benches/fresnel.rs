@@ -1,0 +1,2 @@
+//! Placeholder, replaced by the Fresnel benchmarks.
+fn main() {}
