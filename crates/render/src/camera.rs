@@ -1,1 +1,303 @@
-//! (in progress)
+//! The perspective pinhole and thin-lens camera, with Mitsuba 3's conventions.
+//!
+//! Conventions (identical to Mitsuba 3's `perspective` and `thinlens` sensors, so a scene imported from
+//! Mitsuba XML gives the same image):
+//!
+//! - **Camera space** looks along +z with +y up and +x to the *left* of the image.
+//!   [`Camera::look_at`] builds `to_world` with columns `(left, up', dir, origin)` where
+//!   `dir = normalize(target − origin)`, `left = normalize(up × dir)`, `up' = dir × left`.
+//! - **Film coordinates** are continuous pixels: `(0, 0)` is the top-left corner of the image, x grows
+//!   to the right (towards −left), y grows downwards; pixel `(i, j)` covers `[i, i+1) × [j, j+1)`.
+//! - **Field of view**: `fov` (degrees, in (0°, 180°)) is measured along [`FovAxis`]; it is converted to
+//!   the horizontal fov as Mitsuba's `parse_fov` does (`y`: `tan(fx/2) = tan(f/2)·aspect`; `diagonal`:
+//!   `tan(fx/2) = tan(f/2) / √(1 + 1/aspect²)`; `smaller`/`larger` pick `y` or `x` by `aspect = w/h`).
+//!   The film point `(px, py)` maps to the camera-space direction through
+//!   `((1 − 2px/w)·tan(fx/2), (1 − 2py/h)·tan(fx/2)/aspect, 1)`.
+//! - **Clipping**: rays start on the near plane `z = near` (camera space) and end on the far plane:
+//!   `t_max = (far − near) / d_z`. Defaults `near = 0.01`, `far = 10⁴` (Mitsuba's `near_clip`,
+//!   `far_clip`).
+//! - **Thin lens**: the lens point is `aperture_radius · concentric_disk(lens)` on the `z = 0` plane; the
+//!   ray passes through the point where the pinhole ray of the same film point meets the focus plane
+//!   `z = focus_distance`.
+//! - `to_world` must be a rigid motion (orthonormal columns; a mirror flip is allowed): Mitsuba rejects
+//!   scale factors in a camera transform too.
+//!
+//! ```xml
+//! <sensor type="perspective">
+//!     <float name="fov" value="45"/> <string name="fov_axis" value="x"/>
+//!     <transform name="to_world"><lookat origin="0, 1, 5" target="0, 1, 0" up="0, 1, 0"/></transform>
+//! </sensor>
+//! ```
+
+use glam::{Affine3A, Vec2, Vec3, Vec3A};
+
+use crate::RenderError;
+use crate::geometry::Ray;
+use crate::sampling::uniform_disk_concentric;
+
+/// The largest image side accepted, in pixels (2¹⁵).
+pub const MAX_RESOLUTION: u32 = 1 << 15;
+
+/// The image axis that `fov` is measured along (Mitsuba 3's `fov_axis`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum FovAxis {
+    /// Horizontal (Mitsuba's default).
+    #[default]
+    X,
+    /// Vertical.
+    Y,
+    /// The image diagonal.
+    Diagonal,
+    /// The shorter side (y for a landscape image).
+    Smaller,
+    /// The longer side (x for a landscape image).
+    Larger,
+}
+
+impl FovAxis {
+    /// Parses Mitsuba's names `x`, `y`, `diagonal`, `smaller`, `larger` (case-insensitive).
+    pub fn from_name(name: &str) -> Result<FovAxis, RenderError> {
+        match name.to_ascii_lowercase().as_str() {
+            "x" => Ok(FovAxis::X),
+            "y" => Ok(FovAxis::Y),
+            "diagonal" => Ok(FovAxis::Diagonal),
+            "smaller" => Ok(FovAxis::Smaller),
+            "larger" => Ok(FovAxis::Larger),
+            _ => Err(RenderError::invalid(
+                "fov_axis",
+                format!("{name:?}"),
+                "one of x, y, diagonal, smaller, larger",
+            )),
+        }
+    }
+}
+
+/// A perspective camera, optionally with a thin lens. See the module documentation for conventions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Camera {
+    to_world: Affine3A,
+    width: u32,
+    height: u32,
+    /// `tan(x_fov / 2)`.
+    tan_half_x: f32,
+    /// `tan(x_fov / 2) / aspect`.
+    tan_half_y: f32,
+    x_fov_deg: f32,
+    aperture_radius: f32,
+    focus_distance: f32,
+    near: f32,
+    far: f32,
+}
+
+impl Camera {
+    /// A pinhole camera with `fov_deg` along `fov_axis` and a `width × height` film.
+    ///
+    /// Errors: fov outside (0°, 180°) (before or after conversion to the horizontal fov), a side
+    /// outside `1..=2¹⁵`, or a `to_world` that is not a finite rigid motion.
+    pub fn perspective(
+        to_world: Affine3A,
+        fov_deg: f32,
+        fov_axis: FovAxis,
+        width: u32,
+        height: u32,
+    ) -> Result<Camera, RenderError> {
+        for (what, side) in [("image width", width), ("image height", height)] {
+            if !(1..=MAX_RESOLUTION).contains(&side) {
+                return Err(RenderError::invalid(
+                    what,
+                    side,
+                    format!("1 ..= {MAX_RESOLUTION} pixels"),
+                ));
+            }
+        }
+        if !(fov_deg > 0.0 && fov_deg < 180.0) {
+            return Err(RenderError::invalid(
+                "fov",
+                format!("{fov_deg}°"),
+                "a field of view in (0°, 180°)",
+            ));
+        }
+        check_rigid(&to_world)?;
+        let aspect = f64::from(width) / f64::from(height);
+        let axis = match fov_axis {
+            FovAxis::Smaller if aspect > 1.0 => FovAxis::Y,
+            FovAxis::Smaller => FovAxis::X,
+            FovAxis::Larger if aspect > 1.0 => FovAxis::X,
+            FovAxis::Larger => FovAxis::Y,
+            other => other,
+        };
+        let t = (0.5 * f64::from(fov_deg)).to_radians().tan();
+        let tan_half_x = match axis {
+            FovAxis::Y => t * aspect,
+            FovAxis::Diagonal => t / (1.0 + 1.0 / (aspect * aspect)).sqrt(),
+            _ => t,
+        };
+        let x_fov_deg = (2.0 * tan_half_x.atan()).to_degrees();
+        if !(x_fov_deg > 0.0 && x_fov_deg < 180.0 && tan_half_x.is_finite()) {
+            return Err(RenderError::invalid(
+                "horizontal fov",
+                format!("{x_fov_deg}°"),
+                "a field of view in (0°, 180°)",
+            ));
+        }
+        Ok(Camera {
+            to_world,
+            width,
+            height,
+            tan_half_x: tan_half_x as f32,
+            tan_half_y: (tan_half_x / aspect) as f32,
+            x_fov_deg: x_fov_deg as f32,
+            aperture_radius: 0.0,
+            focus_distance: 1.0,
+            near: 1e-2,
+            far: 1e4,
+        })
+    }
+
+    /// Turns the camera into a thin-lens camera: a lens disk of `aperture_radius` (≥ 0, 0 = pinhole)
+    /// focused on the plane at `focus_distance` (> 0) along the view direction.
+    pub fn with_thin_lens(
+        mut self,
+        aperture_radius: f32,
+        focus_distance: f32,
+    ) -> Result<Camera, RenderError> {
+        if !(aperture_radius.is_finite() && aperture_radius >= 0.0) {
+            return Err(RenderError::invalid(
+                "aperture_radius",
+                aperture_radius,
+                "a finite number ≥ 0",
+            ));
+        }
+        if !(focus_distance.is_finite() && focus_distance > 0.0) {
+            return Err(RenderError::invalid(
+                "focus_distance",
+                focus_distance,
+                "a finite number > 0",
+            ));
+        }
+        self.aperture_radius = aperture_radius;
+        self.focus_distance = focus_distance;
+        Ok(self)
+    }
+
+    /// Sets the clip planes: `0 < near < far` (`far` may be +∞).
+    pub fn with_clip(mut self, near: f32, far: f32) -> Result<Camera, RenderError> {
+        if !(near.is_finite() && near > 0.0 && far > near) {
+            return Err(RenderError::invalid(
+                "clip planes",
+                format!("near {near}, far {far}"),
+                "0 < near < far",
+            ));
+        }
+        self.near = near;
+        self.far = far;
+        Ok(self)
+    }
+
+    /// Mitsuba's `lookat`: the camera-to-world transform with columns `(left, up', dir, origin)`.
+    /// Errors when `target == origin`, `up` is zero or parallel to the view direction, or a value is
+    /// not finite.
+    pub fn look_at(origin: Vec3, target: Vec3, up: Vec3) -> Result<Affine3A, RenderError> {
+        let invalid = || {
+            RenderError::invalid(
+                "look_at",
+                format!("origin {origin}, target {target}, up {up}"),
+                "finite points, target ≠ origin, up not parallel to target − origin",
+            )
+        };
+        let dir = (target - origin).try_normalize().ok_or_else(invalid)?;
+        let left = up.cross(dir).try_normalize().ok_or_else(invalid)?;
+        let new_up = dir.cross(left);
+        if !origin.is_finite() {
+            return Err(invalid());
+        }
+        Ok(Affine3A::from_cols(
+            Vec3A::from(left),
+            Vec3A::from(new_up),
+            Vec3A::from(dir),
+            Vec3A::from(origin),
+        ))
+    }
+
+    /// The ray through film point `film` (continuous pixel coordinates, `(0,0)` = top-left corner,
+    /// x right, y down) and lens sample `lens ∈ [0,1)²` (ignored by a pinhole), in world space, with
+    /// unit direction. Returns the ray, which starts on the near plane, and `t_max`, the distance
+    /// along it to the far plane.
+    pub fn generate_ray(&self, film: Vec2, lens: Vec2) -> (Ray, f32) {
+        let sx = film.x / self.width as f32;
+        let sy = film.y / self.height as f32;
+        // Direction through the film point, on the z = 1 plane.
+        let p = Vec3::new(
+            (1.0 - 2.0 * sx) * self.tan_half_x,
+            (1.0 - 2.0 * sy) * self.tan_half_y,
+            1.0,
+        );
+        let (o_local, d_local) = if self.aperture_radius > 0.0 {
+            let a = self.aperture_radius * uniform_disk_concentric(lens);
+            let aperture = Vec3::new(a.x, a.y, 0.0);
+            let focus = p * self.focus_distance;
+            (aperture, (focus - aperture).normalize())
+        } else {
+            (Vec3::ZERO, p.normalize())
+        };
+        let inv_z = 1.0 / d_local.z;
+        let near_t = self.near * inv_z;
+        let far_t = self.far * inv_z;
+        let o = self.to_world.transform_point3(o_local);
+        let d = self.to_world.transform_vector3(d_local).normalize();
+        (Ray::new(o + d * near_t, d), far_t - near_t)
+    }
+
+    /// The camera-to-world transform.
+    pub fn to_world(&self) -> Affine3A {
+        self.to_world
+    }
+
+    /// The film's width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// The film's height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The horizontal field of view in degrees (after [`FovAxis`] conversion).
+    pub fn x_fov_deg(&self) -> f32 {
+        self.x_fov_deg
+    }
+
+    /// The lens radius (0 for a pinhole).
+    pub fn aperture_radius(&self) -> f32 {
+        self.aperture_radius
+    }
+
+    /// The distance to the focus plane (meaningful with a lens).
+    pub fn focus_distance(&self) -> f32 {
+        self.focus_distance
+    }
+
+    /// The near and far clip distances.
+    pub fn clip(&self) -> (f32, f32) {
+        (self.near, self.far)
+    }
+}
+
+/// Checks that `m` is finite with orthonormal linear columns (a rotation, possibly with a mirror flip).
+fn check_rigid(m: &Affine3A) -> Result<(), RenderError> {
+    let c = [m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis];
+    let finite = m.is_finite();
+    let unit = c.iter().all(|v| (v.length_squared() - 1.0).abs() < 1e-3);
+    let orthogonal =
+        c[0].dot(c[1]).abs() < 1e-3 && c[1].dot(c[2]).abs() < 1e-3 && c[0].dot(c[2]).abs() < 1e-3;
+    if finite && unit && orthogonal {
+        Ok(())
+    } else {
+        Err(RenderError::invalid(
+            "camera to_world",
+            format!("{m:?}"),
+            "a rigid transform (rotation and translation; Mitsuba also forbids scale in a camera)",
+        ))
+    }
+}

@@ -1,1 +1,262 @@
-//! (in progress)
+//! The parallel render loop, generic over the integrator.
+//!
+//! [`render`] visits every pixel `(x, y)` of the crop and every sample index `s` of the sample range:
+//!
+//! 1. `sampler = Sampler::new(seed, x, y, s)`;
+//! 2. film point `(x + ½, y + ½) + filter.sample(sampler.next_2d())` (filter importance sampling,
+//!    see [`crate::filter`]);
+//! 3. lens point `sampler.next_2d()`; camera ray (counted as one ray);
+//! 4. `radiance(&ray, t_max, &mut sampler, &mut rays)`; the integrator adds the rays it traces;
+//! 5. a result with a NaN, infinite or negative component is **dropped**: zero is added, the sample
+//!    still counts in the pixel's `N`, and in [`RenderStats::nonfinite`].
+//!
+//! The crop is cut into 16×16 tiles rendered in parallel by rayon (the global pool, or a local pool of
+//! `threads` workers). Because every sample has its own generator and the film sums in fixed point, the
+//! image bits are the same for any thread count, tile order, crop split or sample-range split.
+//!
+//! The sample range is a slice of the full estimator `0..spp`: `samples: Some(a..b)` requires
+//! `a < b ≤ spp`, and sample `s` is identical whether rendered alone or within `0..spp`, so films of
+//! disjoint ranges merge into exactly the `0..spp` film.
+//!
+//! A progress bar (samples done, rate, ETA) is drawn on stderr when `progress` is set and stderr is a
+//! terminal (indicatif's `ProgressDrawTarget::stderr()` hides itself otherwise).
+
+use std::fmt;
+use std::ops::Range;
+use std::time::Instant;
+
+use glam::Vec2;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+
+use crate::camera::{Camera, MAX_RESOLUTION};
+use crate::film::{Film, check_crop};
+use crate::filter::Filter;
+use crate::geometry::Ray;
+use crate::sampling::Sampler;
+use crate::{Color, RenderError};
+
+/// The largest accepted samples per pixel (2²⁰).
+pub const MAX_SPP: u32 = 1 << 20;
+
+/// Tile side in pixels.
+pub const TILE_SIZE: u32 = 16;
+
+/// What to render.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderSettings {
+    /// Samples per pixel of the full estimator, `1..=2²⁰`.
+    pub spp: u32,
+    /// The render seed.
+    pub seed: u64,
+    /// Window `[x0, y0, x1, y1)` to render (default: the whole image).
+    pub crop: Option<[u32; 4]>,
+    /// Sample indices to take, a non-empty sub-range of `0..spp` (default: `0..spp`).
+    pub samples: Option<Range<u32>>,
+    /// Worker threads (default: rayon's global pool, one per core). Must be ≥ 1.
+    pub threads: Option<usize>,
+    /// Draw a progress bar on stderr (only when it is a terminal).
+    pub progress: bool,
+    /// Reconstruction filter.
+    pub filter: Filter,
+}
+
+impl Default for RenderSettings {
+    /// 16 spp, seed 0, whole image, all samples, all cores, no progress bar, box filter.
+    fn default() -> Self {
+        RenderSettings {
+            spp: 16,
+            seed: 0,
+            crop: None,
+            samples: None,
+            threads: None,
+            progress: false,
+            filter: Filter::default(),
+        }
+    }
+}
+
+/// What a render did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RenderStats {
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Pixel samples taken (dropped ones included).
+    pub samples: u64,
+    /// Rays traced: camera rays plus what the integrator counted.
+    pub rays: u64,
+    /// Samples dropped for a NaN, infinite or negative component.
+    pub nonfinite: u64,
+}
+
+impl fmt::Display for RenderStats {
+    /// One summary line: `rendered in 1.23 s: 4194304 samples (3.41 M samples/s), 9876543 rays
+    /// (8.03 M rays/s), 0 non-finite`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let per_s = |n: u64| {
+            if self.seconds > 0.0 {
+                n as f64 / self.seconds / 1e6
+            } else {
+                0.0
+            }
+        };
+        write!(
+            f,
+            "rendered in {:.2} s: {} samples ({:.2} M samples/s), {} rays ({:.2} M rays/s), {} non-finite",
+            self.seconds,
+            self.samples,
+            per_s(self.samples),
+            self.rays,
+            per_s(self.rays),
+            self.nonfinite
+        )
+    }
+}
+
+/// Checks the settings against the camera's image; returns the crop and sample range to render.
+fn validate(
+    camera: &Camera,
+    settings: &RenderSettings,
+) -> Result<([u32; 4], Range<u32>), RenderError> {
+    let (w, h) = (camera.width(), camera.height());
+    if !(1..=MAX_RESOLUTION).contains(&w) || !(1..=MAX_RESOLUTION).contains(&h) {
+        return Err(RenderError::invalid(
+            "resolution",
+            format!("{w}×{h}"),
+            format!("sides in 1 ..= {MAX_RESOLUTION}"),
+        ));
+    }
+    if !(1..=MAX_SPP).contains(&settings.spp) {
+        return Err(RenderError::invalid(
+            "samples per pixel",
+            settings.spp,
+            format!("1 ..= {MAX_SPP}"),
+        ));
+    }
+    let crop = settings.crop.unwrap_or([0, 0, w, h]);
+    check_crop(w, h, crop)?;
+    let samples = settings.samples.clone().unwrap_or(0..settings.spp);
+    if !(samples.start < samples.end && samples.end <= settings.spp) {
+        return Err(RenderError::invalid(
+            "sample range",
+            format!("{}..{}", samples.start, samples.end),
+            format!("a non-empty range a..b with b ≤ spp = {}", settings.spp),
+        ));
+    }
+    if settings.threads == Some(0) {
+        return Err(RenderError::invalid("threads", 0, "at least 1"));
+    }
+    settings.filter.validate()?;
+    Ok((crop, samples))
+}
+
+/// Renders the crop and sample range of `settings` through `camera`, calling `radiance` for every
+/// camera ray. See the module documentation for the loop, the dropping of bad samples and the
+/// determinism guarantee. Errors on invalid settings (crop outside the image or empty, empty sample
+/// range or one beyond `spp`, `spp` outside `1..=2²⁰`, zero threads, bad filter) or when the thread pool
+/// cannot start.
+pub fn render<F>(
+    camera: &Camera,
+    settings: &RenderSettings,
+    radiance: F,
+) -> Result<(Film, RenderStats), RenderError>
+where
+    F: Fn(&Ray, f32, &mut Sampler, &mut u64) -> Color + Sync,
+{
+    let (crop, samples) = validate(camera, settings)?;
+    let start = Instant::now();
+    let (w, h) = (camera.width(), camera.height());
+
+    let mut tiles = Vec::new();
+    for y0 in (crop[1]..crop[3]).step_by(TILE_SIZE as usize) {
+        for x0 in (crop[0]..crop[2]).step_by(TILE_SIZE as usize) {
+            tiles.push([
+                x0,
+                y0,
+                (x0 + TILE_SIZE).min(crop[2]),
+                (y0 + TILE_SIZE).min(crop[3]),
+            ]);
+        }
+    }
+    let per_pixel = u64::from(samples.end - samples.start);
+    let total = u64::from(crop[2] - crop[0]) * u64::from(crop[3] - crop[1]) * per_pixel;
+
+    let bar = if settings.progress {
+        let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+        if let Ok(style) = ProgressStyle::with_template(
+            "{elapsed_precise} [{wide_bar}] {percent:>3}% {human_pos}/{human_len} samples, ETA {eta}",
+        ) {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+
+    let filter = settings.filter;
+    let seed = settings.seed;
+    let render_tile = |tile: &[u32; 4]| -> Result<(Film, u64, u64), RenderError> {
+        let mut film = Film::new(w, h, *tile)?;
+        let (mut rays, mut nonfinite) = (0u64, 0u64);
+        let mut i = 0;
+        for y in tile[1]..tile[3] {
+            for x in tile[0]..tile[2] {
+                let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                for s in samples.clone() {
+                    let mut sampler = Sampler::new(seed, x, y, s);
+                    let film_point = centre + filter.sample(sampler.next_2d());
+                    let lens = sampler.next_2d();
+                    let (ray, t_max) = camera.generate_ray(film_point, lens);
+                    rays += 1;
+                    let c = radiance(&ray, t_max, &mut sampler, &mut rays);
+                    let q = if c.is_finite() && c.min_element() >= 0.0 {
+                        [
+                            Film::quantize(c.x),
+                            Film::quantize(c.y),
+                            Film::quantize(c.z),
+                        ]
+                    } else {
+                        nonfinite += 1;
+                        [0; 3]
+                    };
+                    film.add_at(i, q);
+                }
+                i += 1;
+            }
+            bar.inc(u64::from(tile[2] - tile[0]) * per_pixel);
+        }
+        Ok((film, rays, nonfinite))
+    };
+    let work = || {
+        tiles
+            .par_iter()
+            .map(render_tile)
+            .collect::<Result<Vec<_>, RenderError>>()
+    };
+    let results = match settings.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| RenderError::ThreadPool {
+                message: e.to_string(),
+            })?
+            .install(work),
+        None => work(),
+    };
+    bar.finish_and_clear();
+    let results = results?;
+
+    let mut film = Film::new(w, h, crop)?;
+    let mut stats = RenderStats {
+        samples: total,
+        ..RenderStats::default()
+    };
+    for (tile, rays, nonfinite) in &results {
+        film.merge(tile)?;
+        stats.rays += rays;
+        stats.nonfinite += nonfinite;
+    }
+    film.set_provenance(seed, samples);
+    stats.seconds = start.elapsed().as_secs_f64();
+    Ok((film, stats))
+}

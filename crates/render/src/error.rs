@@ -39,11 +39,21 @@ pub enum RenderError {
         /// What is wrong.
         message: String,
     },
+    /// The render thread pool could not be started.
+    #[error("could not start the render thread pool: {message}")]
+    ThreadPool {
+        /// The reason given by rayon.
+        message: String,
+    },
 }
 
 impl RenderError {
     /// Shorthand for [`RenderError::Invalid`].
-    pub fn invalid(what: impl Into<String>, found: impl ToString, expected: impl Into<String>) -> Self {
+    pub fn invalid(
+        what: impl Into<String>,
+        found: impl ToString,
+        expected: impl Into<String>,
+    ) -> Self {
         RenderError::Invalid {
             what: what.into(),
             found: found.to_string(),

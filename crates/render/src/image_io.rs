@@ -1,1 +1,317 @@
-//! (in progress)
+//! Images in memory and on disk: linear RGB [`Image`], EXR and PNG output, EXR/PNG/JPEG input, and
+//! small statistics helpers.
+//!
+//! - `.exr`: linear f32 RGB (ZIP-compressed scanlines), the exact pixel values. **Exposure is not
+//!   applied**: an EXR holds radiance, scale it in the viewer.
+//! - `.png`: 8-bit sRGB. Each linear value is multiplied by `2^exposure_stops`, clamped to `[0, 1]`
+//!   (NaN → 0), encoded with the exact piecewise sRGB curve (IEC 61966-2-1) and rounded to nearest.
+//!
+//! Pixels are row-major, row 0 at the top, in linear RGB (the renderer's working space).
+
+use std::path::Path;
+
+use crate::{Color, RenderError};
+
+/// A linear-RGB image, row-major with row 0 at the top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width * height` pixels, row by row from the top.
+    pub pixels: Vec<Color>,
+}
+
+impl Image {
+    /// A black image.
+    pub fn new(width: u32, height: u32) -> Image {
+        Image {
+            width,
+            height,
+            pixels: vec![Color::ZERO; width as usize * height as usize],
+        }
+    }
+
+    /// The pixel at column `x`, row `y` (row 0 at the top). Panics outside the image.
+    pub fn get(&self, x: u32, y: u32) -> Color {
+        self.pixels[y as usize * self.width as usize + x as usize]
+    }
+
+    fn check(&self) -> Result<(), RenderError> {
+        if self.pixels.len() != self.width as usize * self.height as usize
+            || self.width == 0
+            || self.height == 0
+        {
+            return Err(RenderError::invalid(
+                "image",
+                format!(
+                    "{}×{} with {} pixels",
+                    self.width,
+                    self.height,
+                    self.pixels.len()
+                ),
+                "width, height ≥ 1 and width·height pixels",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The sRGB transfer function (linear → encoded), both in `[0, 1]`.
+pub fn linear_to_srgb(c: f32) -> f32 {
+    if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// The inverse sRGB transfer function (encoded → linear), both in `[0, 1]`.
+pub fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.040_45 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// One linear channel value to an 8-bit sRGB code: scaled by `2^exposure_stops`, clamped to `[0,1]`
+/// (NaN → 0), sRGB-encoded and rounded to nearest. 0 → 0, 1 → 255, 0.5 → 188.
+pub fn encode_srgb8(linear: f32, exposure_stops: f32) -> u8 {
+    let v = linear * exposure_stops.exp2();
+    let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
+    (linear_to_srgb(v) * 255.0).round() as u8
+}
+
+fn exr_error(path: &Path, e: exr::error::Error) -> RenderError {
+    match e {
+        exr::error::Error::Io(source) => RenderError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        other => RenderError::Image {
+            path: path.to_path_buf(),
+            message: other.to_string(),
+        },
+    }
+}
+
+fn image_error(path: &Path, e: image::ImageError) -> RenderError {
+    match e {
+        image::ImageError::IoError(source) => RenderError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        other => RenderError::Image {
+            path: path.to_path_buf(),
+            message: other.to_string(),
+        },
+    }
+}
+
+fn extension(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase()
+}
+
+/// Writes `image` to `path`, choosing the format by extension: `.exr` (linear f32 RGB, exposure not
+/// applied) or `.png` (8-bit sRGB after multiplying by `2^exposure_stops`). Any other extension is an
+/// error naming the accepted ones.
+pub fn write_image(path: &Path, image: &Image, exposure_stops: f32) -> Result<(), RenderError> {
+    image.check()?;
+    match extension(path).as_str() {
+        "exr" => write_exr(path, image),
+        "png" => {
+            if !exposure_stops.is_finite() {
+                return Err(RenderError::invalid(
+                    "exposure",
+                    exposure_stops,
+                    "a finite number of stops",
+                ));
+            }
+            let bytes: Vec<u8> = image
+                .pixels
+                .iter()
+                .flat_map(|c| c.to_array().map(|v| encode_srgb8(v, exposure_stops)))
+                .collect();
+            let buffer =
+                image::RgbImage::from_raw(image.width, image.height, bytes).ok_or_else(|| {
+                    RenderError::Image {
+                        path: path.to_path_buf(),
+                        message: "pixel buffer size does not match the resolution".into(),
+                    }
+                })?;
+            buffer
+                .save_with_format(path, image::ImageFormat::Png)
+                .map_err(|e| image_error(path, e))
+        }
+        other => Err(RenderError::Image {
+            path: path.to_path_buf(),
+            message: format!(
+                "unsupported output extension {other:?}: expected .exr (linear HDR) or .png (8-bit sRGB)"
+            ),
+        }),
+    }
+}
+
+fn write_exr(path: &Path, image: &Image) -> Result<(), RenderError> {
+    use exr::prelude::{Encoding, SpecificChannels, Vec2, WritableImage};
+    let w = image.width as usize;
+    let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
+        let c = image.pixels[y * w + x];
+        (c.x, c.y, c.z)
+    });
+    exr::prelude::Image::from_encoded_channels(
+        (w, image.height as usize),
+        Encoding::SMALL_LOSSLESS,
+        channels,
+    )
+    .write()
+    .to_file(path)
+    .map_err(|e| exr_error(path, e))
+}
+
+/// Reads the first layer holding R, G and B channels of an OpenEXR file as linear RGB (any sample type,
+/// converted to f32; other channels ignored). The image is the layer's data window.
+pub fn read_exr_rgb(path: &Path) -> Result<Image, RenderError> {
+    use exr::prelude::{Error, ReadChannels, ReadLayers, RgbChannels, Vec2};
+    let read = exr::prelude::read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .rgb_channels(
+            |size: Vec2<usize>, _: &RgbChannels| {
+                (
+                    size.width(),
+                    vec![Color::ZERO; size.width() * size.height()],
+                )
+            },
+            |(w, pixels): &mut (usize, Vec<Color>),
+             pos: Vec2<usize>,
+             (r, g, b): (f32, f32, f32)| {
+                pixels[pos.y() * *w + pos.x()] = Color::new(r, g, b);
+            },
+        )
+        .first_valid_layer()
+        .all_attributes()
+        .from_file(path);
+    let image = match read {
+        Ok(image) => image,
+        Err(Error::Io(source)) => {
+            return Err(RenderError::Io {
+                path: path.to_path_buf(),
+                source,
+            });
+        }
+        Err(e) => {
+            return Err(RenderError::Image {
+                path: path.to_path_buf(),
+                message: format!("not a readable OpenEXR file with R, G, B channels: {e}"),
+            });
+        }
+    };
+    let size = image.layer_data.size;
+    let (_, pixels) = image.layer_data.channel_data.pixels;
+    Ok(Image {
+        width: size.width() as u32,
+        height: size.height() as u32,
+        pixels,
+    })
+}
+
+/// Reads a texture as linear RGB: `.exr` through [`read_exr_rgb`] (already linear); `.png`, `.jpg` and
+/// `.jpeg` through the `image` crate (8 or 16 bits, grey or colour, alpha dropped), decoded from sRGB
+/// to linear unless `raw` (for data such as normal or roughness maps, which are stored linearly).
+pub fn read_image_rgb(path: &Path, raw: bool) -> Result<Image, RenderError> {
+    match extension(path).as_str() {
+        "exr" => read_exr_rgb(path),
+        "png" | "jpg" | "jpeg" => {
+            let decoded = image::ImageReader::open(path)
+                .map_err(|source| RenderError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                })?
+                .with_guessed_format()
+                .map_err(|source| RenderError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                })?
+                .decode()
+                .map_err(|e| image_error(path, e))?;
+            let rgb = decoded.to_rgb32f();
+            let convert = |v: f32| if raw { v } else { srgb_to_linear(v) };
+            let pixels = rgb
+                .pixels()
+                .map(|p| Color::new(convert(p.0[0]), convert(p.0[1]), convert(p.0[2])))
+                .collect();
+            Ok(Image {
+                width: rgb.width(),
+                height: rgb.height(),
+                pixels,
+            })
+        }
+        other => Err(RenderError::Image {
+            path: path.to_path_buf(),
+            message: format!(
+                "unsupported texture extension {other:?}: expected .exr, .png, .jpg or .jpeg"
+            ),
+        }),
+    }
+}
+
+/// The mean colour over the pixels whose three components are all finite (in f64, then rounded), and
+/// the number of pixels with a NaN or infinite component.
+pub fn image_stats(image: &Image) -> (Color, u64) {
+    let mut sum = [0.0f64; 3];
+    let mut finite = 0u64;
+    let mut nonfinite = 0u64;
+    for c in &image.pixels {
+        if c.is_finite() {
+            finite += 1;
+            for (s, v) in sum.iter_mut().zip(c.to_array()) {
+                *s += f64::from(v);
+            }
+        } else {
+            nonfinite += 1;
+        }
+    }
+    let n = finite.max(1) as f64;
+    (
+        Color::new(
+            (sum[0] / n) as f32,
+            (sum[1] / n) as f32,
+            (sum[2] / n) as f32,
+        ),
+        nonfinite,
+    )
+}
+
+/// The root-mean-square difference over all channels of all pixels (in f64). Errors when the
+/// resolutions differ. A non-finite pixel makes the result non-finite.
+pub fn rmse(a: &Image, b: &Image) -> Result<f64, RenderError> {
+    if a.width != b.width || a.height != b.height || a.pixels.len() != b.pixels.len() {
+        return Err(RenderError::invalid(
+            "image pair for rmse",
+            format!("{}×{} vs {}×{}", a.width, a.height, b.width, b.height),
+            "equal resolutions",
+        ));
+    }
+    if a.pixels.is_empty() {
+        return Ok(0.0);
+    }
+    let sum: f64 = a
+        .pixels
+        .iter()
+        .zip(&b.pixels)
+        .map(|(p, q)| {
+            let d = *p - *q;
+            d.to_array()
+                .iter()
+                .map(|&v| f64::from(v) * f64::from(v))
+                .sum::<f64>()
+        })
+        .sum();
+    Ok((sum / (3 * a.pixels.len()) as f64).sqrt())
+}
