@@ -20,9 +20,15 @@ pub mod film;
 pub mod filter;
 pub mod geometry;
 pub mod image_io;
+pub mod integrator;
+pub mod light;
+pub mod material;
 pub mod mesh;
 pub mod sampling;
+pub mod scene;
 pub mod shape;
+pub mod showcase;
+pub mod texture;
 
 pub use error::RenderError;
 

@@ -1,0 +1,107 @@
+//! Integrators: how radiance along a camera ray is estimated.
+
+mod path;
+mod whitted;
+
+use crate::Color;
+use crate::geometry::Ray;
+use crate::sampling::Sampler;
+use crate::scene::Scene;
+
+/// The light-transport algorithm and its parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Integrator {
+    /// Classic recursive ray tracing, as the paper assumes: at a dielectric both the reflected ray
+    /// (weighted by R) and the refracted ray (weighted by T) are traced; mirrors reflect; diffuse
+    /// surfaces take direct light from point, directional and area lights through shadow rays.
+    Whitted {
+        /// Longest chain of specular bounces followed.
+        max_depth: u32,
+    },
+    /// An unbiased path tracer with next-event estimation and multiple importance sampling, with
+    /// Mitsuba 3's `path` conventions.
+    Path {
+        /// Longest path in vertices (−1: unbounded; 1: only emitters seen directly).
+        max_depth: i32,
+        /// Depth from which Russian roulette may end a path.
+        rr_depth: u32,
+        /// Hide directly visible emitters (and the environment behind the scene).
+        hide_emitters: bool,
+    },
+}
+
+impl Default for Integrator {
+    /// Mitsuba's `path` defaults: `max_depth` −1, `rr_depth` 5, emitters visible.
+    fn default() -> Self {
+        Integrator::Path {
+            max_depth: -1,
+            rr_depth: 5,
+            hide_emitters: false,
+        }
+    }
+}
+
+impl Integrator {
+    /// The Whitted integrator with snell's default depth (16).
+    pub fn whitted() -> Self {
+        Integrator::Whitted { max_depth: 16 }
+    }
+
+    /// The integrator's name as the CLI and scene files spell it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Integrator::Whitted { .. } => "whitted",
+            Integrator::Path { .. } => "path",
+        }
+    }
+
+    /// The same integrator with another maximum depth (Mitsuba's `max_depth`; for Whitted, −1 means 64).
+    pub fn with_max_depth(self, max_depth: i32) -> Self {
+        match self {
+            Integrator::Whitted { .. } => Integrator::Whitted {
+                max_depth: if max_depth < 0 { 64 } else { max_depth as u32 },
+            },
+            Integrator::Path {
+                rr_depth,
+                hide_emitters,
+                ..
+            } => Integrator::Path {
+                max_depth,
+                rr_depth,
+                hide_emitters,
+            },
+        }
+    }
+
+    /// Estimates the radiance arriving along `ray` (at most `t_max` long), counting traced rays in `rays`.
+    pub fn radiance(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        t_max: f32,
+        sampler: &mut Sampler,
+        rays: &mut u64,
+    ) -> Color {
+        match *self {
+            Integrator::Whitted { max_depth } => {
+                whitted::radiance(scene, ray, t_max, max_depth, sampler, rays)
+            }
+            Integrator::Path {
+                max_depth,
+                rr_depth,
+                hide_emitters,
+            } => path::radiance(
+                scene,
+                ray,
+                t_max,
+                path::Params {
+                    max_depth,
+                    rr_depth,
+                    hide_emitters,
+                },
+                sampler,
+                rays,
+            ),
+        }
+    }
+}

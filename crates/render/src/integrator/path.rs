@@ -1,0 +1,152 @@
+//! Unidirectional path tracing with next-event estimation and multiple importance sampling (power
+//! heuristic), following Mitsuba 3's `path` integrator conventions for `max_depth`, `rr_depth` and
+//! `hide_emitters`, so images can be compared with Mitsuba's.
+
+use crate::Color;
+use crate::geometry::{Ray, spawn_ray, spawn_ray_to};
+use crate::light::Light;
+use crate::sampling::{Sampler, power_heuristic};
+use crate::scene::Scene;
+use glam::Vec3;
+
+pub(super) struct Params {
+    pub max_depth: i32,
+    pub rr_depth: u32,
+    pub hide_emitters: bool,
+}
+
+/// What MIS needs to know about the vertex a ray left from.
+struct Previous {
+    p: Vec3,
+    /// Solid-angle pdf of the BSDF sample that produced the ray; `None` after a delta lobe or at the camera.
+    bsdf_pdf: Option<f32>,
+}
+
+pub(super) fn radiance(
+    scene: &Scene,
+    camera_ray: &Ray,
+    t_max: f32,
+    params: Params,
+    sampler: &mut Sampler,
+    rays: &mut u64,
+) -> Color {
+    let lights = scene.lights();
+    let light_select_pdf = if lights.is_empty() {
+        0.0
+    } else {
+        1.0 / lights.len() as f32
+    };
+    let shapes = scene.geometry().shapes();
+    let mut ray = *camera_ray;
+    let mut t_max = t_max;
+    let mut throughput = Color::ONE;
+    let mut eta = 1.0f32;
+    let mut l = Color::ZERO;
+    let mut prev = Previous {
+        p: ray.o,
+        bsdf_pdf: None,
+    };
+    let mut depth: u32 = 0;
+
+    loop {
+        *rays += 1;
+        let hit = scene.intersect(&ray, t_max);
+        let show_emitters = depth > 0 || !params.hide_emitters;
+
+        let Some(hit) = hit else {
+            if show_emitters {
+                for env in scene.environment() {
+                    let le = env.environment_radiance(ray.d);
+                    let w = match prev.bsdf_pdf {
+                        None => 1.0,
+                        Some(bp) => power_heuristic(1, bp, 1, light_select_pdf * env.environment_pdf(ray.d)),
+                    };
+                    l += throughput * le * w;
+                }
+            }
+            break;
+        };
+
+        // Emission from an area light hit on its front side.
+        if show_emitters
+            && let Some((_, light @ Light::Area { radiance, .. })) = scene.area_light(&hit)
+            && ray.d.dot(hit.ng) < 0.0
+        {
+            let w = match prev.bsdf_pdf {
+                None => 1.0,
+                Some(bp) => {
+                    let lp = light_select_pdf * light.area_pdf(prev.p, hit.p, hit.ng, shapes);
+                    power_heuristic(1, bp, 1, lp)
+                }
+            };
+            l += throughput * *radiance * w;
+        }
+
+        // Mitsuba: a path may grow by one more vertex only while depth + 1 < max_depth.
+        if params.max_depth >= 0 && depth as i64 + 1 >= params.max_depth as i64 {
+            break;
+        }
+
+        let material = scene.material(&hit);
+        let d = ray.d;
+
+        // Next-event estimation: one light chosen uniformly.
+        if !material.is_delta() && !lights.is_empty() {
+            let pick = ((sampler.next_1d() * lights.len() as f32) as usize).min(lights.len() - 1);
+            let light = &lights[pick];
+            let u = Vec3::new(sampler.next_1d(), sampler.next_1d(), sampler.next_1d());
+            if let Some(ls) = light.sample(hit.p, u, shapes) {
+                let f = material.eval(d, ls.wi, &hit);
+                if f.max_element() > 0.0 && ls.pdf > 0.0 {
+                    let (shadow, ts) = match ls.point {
+                        Some(p) => spawn_ray_to(&hit, p),
+                        None => (spawn_ray(&hit, ls.wi), f32::INFINITY),
+                    };
+                    *rays += 1;
+                    if !scene.occluded(&shadow, ts) {
+                        let lp = light_select_pdf * ls.pdf;
+                        let w = if ls.delta {
+                            1.0
+                        } else {
+                            power_heuristic(1, lp, 1, material.pdf(d, ls.wi, &hit))
+                        };
+                        l += throughput * f * ls.radiance * (w / lp);
+                    }
+                }
+            }
+        }
+
+        // Continue the path by sampling the BSDF.
+        let u1 = sampler.next_1d();
+        let u2 = sampler.next_2d();
+        let Some(bs) = material.sample(d, &hit, u1, u2) else {
+            break;
+        };
+        if !(bs.pdf > 0.0) || !bs.weight.is_finite() {
+            break; // a zero pdf or a grazing degenerate sample ends the path instead of producing NaN
+        }
+        throughput *= bs.weight;
+        eta *= bs.eta;
+        prev = Previous {
+            p: hit.p,
+            bsdf_pdf: (!bs.delta).then_some(bs.pdf),
+        };
+        ray = spawn_ray(&hit, bs.wi);
+        t_max = f32::INFINITY;
+        depth += 1;
+
+        // Russian roulette on the throughput with the (η1/η2)² radiance scaling undone (Mitsuba's
+        // `throughput.max() * eta²`), so crossing into glass does not make paths die more often.
+        let q = (throughput.max_element() * eta * eta).min(0.95);
+        if throughput.max_element() <= 0.0 {
+            break;
+        }
+        if depth >= params.rr_depth {
+            if sampler.next_1d() >= q {
+                break;
+            }
+            throughput /= q;
+        }
+    }
+    l
+}

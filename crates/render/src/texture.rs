@@ -1,0 +1,86 @@
+//! Textures: a colour as a function of the surface's (u, v).
+
+use crate::Color;
+use crate::image_io::Image;
+use glam::{Affine2, Vec2};
+use std::sync::Arc;
+
+/// A reflectance texture.
+#[derive(Clone, Debug)]
+pub enum Texture {
+    /// The same colour everywhere.
+    Constant(Color),
+    /// Mitsuba's `checkerboard`: `color0` where ⌊2u⌋ + ⌊2v⌋ is even (after `to_uv`), else `color1`.
+    Checkerboard {
+        /// Colour of the squares containing (0, 0).
+        color0: Color,
+        /// Colour of the other squares.
+        color1: Color,
+        /// Transform applied to (u, v) first (Mitsuba's `to_uv`), e.g. a scale for more squares.
+        to_uv: Affine2,
+    },
+    /// An image, bilinearly filtered and repeated; (0, 0) is the image's top-left corner as in Mitsuba.
+    Bitmap {
+        /// Linear RGB pixels.
+        image: Arc<Image>,
+        /// Transform applied to (u, v) first.
+        to_uv: Affine2,
+    },
+}
+
+impl Texture {
+    /// The texture's value at `uv`.
+    pub fn eval(&self, uv: Vec2) -> Color {
+        match self {
+            Texture::Constant(c) => *c,
+            Texture::Checkerboard {
+                color0,
+                color1,
+                to_uv,
+            } => {
+                let p = to_uv.transform_point2(uv);
+                let (fu, fv) = (p.x - p.x.floor(), p.y - p.y.floor());
+                if (fu < 0.5) == (fv < 0.5) {
+                    *color0
+                } else {
+                    *color1
+                }
+            }
+            Texture::Bitmap { image, to_uv } => bilinear(image, to_uv.transform_point2(uv)),
+        }
+    }
+
+    /// The largest channel value anywhere (a bound used to skip black surfaces).
+    pub fn max_value(&self) -> f32 {
+        match self {
+            Texture::Constant(c) => c.max_element(),
+            Texture::Checkerboard { color0, color1, .. } => color0.max_element().max(color1.max_element()),
+            Texture::Bitmap { image, .. } => image
+                .pixels
+                .iter()
+                .fold(0.0f32, |m, p| m.max(p.max_element())),
+        }
+    }
+}
+
+/// Bilinear lookup with wrap-around; texel centres at half-integers.
+fn bilinear(img: &Image, uv: Vec2) -> Color {
+    let (w, h) = (img.width as i64, img.height as i64);
+    if w == 0 || h == 0 {
+        return Color::ZERO;
+    }
+    let x = uv.x * w as f32 - 0.5;
+    let y = uv.y * h as f32 - 0.5;
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = (x - x0, y - y0);
+    let texel = |ix: i64, iy: i64| {
+        let ix = ix.rem_euclid(w) as usize;
+        let iy = iy.rem_euclid(h) as usize;
+        img.pixels[iy * w as usize + ix]
+    };
+    let (ix, iy) = (x0 as i64, y0 as i64);
+    let top = texel(ix, iy) * (1.0 - fx) + texel(ix + 1, iy) * fx;
+    let bottom = texel(ix, iy + 1) * (1.0 - fx) + texel(ix + 1, iy + 1) * fx;
+    let c = top * (1.0 - fy) + bottom * fy;
+    if c.is_finite() { c } else { Color::ZERO }
+}

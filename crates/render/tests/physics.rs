@@ -1,0 +1,319 @@
+//! Physics checks of the integrators on scenes whose answer is known in closed form.
+
+use glam::{Affine3A, Quat, Vec3};
+use snell_optics::{FresnelModel, conductor_reflectance, r0};
+use snell_render::Color;
+use snell_render::camera::{Camera, FovAxis};
+use snell_render::driver::RenderSettings;
+use snell_render::filter::Filter;
+use snell_render::integrator::Integrator;
+use snell_render::light::Light;
+use snell_render::material::{Conductor, Dielectric, Diffuse, Material};
+use snell_render::scene::{Scene, SceneBuilder};
+use snell_render::shape::Shape;
+use std::f32::consts::FRAC_PI_2;
+
+const PATH_DEEP: Integrator = Integrator::Path {
+    max_depth: 256,
+    rr_depth: 5,
+    hide_emitters: false,
+};
+
+/// Deep paths without Russian roulette: per-pixel checks then measure transport, not roulette noise.
+const PATH_NO_RR: Integrator = Integrator::Path {
+    max_depth: 256,
+    rr_depth: 1000,
+    hide_emitters: false,
+};
+
+fn settings(spp: u32) -> RenderSettings {
+    RenderSettings {
+        spp,
+        seed: 7,
+        filter: Filter::Box { radius: 0.5 },
+        progress: false,
+        ..RenderSettings::default()
+    }
+}
+
+fn render(scene: &Scene, spp: u32) -> Vec<Color> {
+    let (film, stats) = scene.render(&settings(spp)).expect("render");
+    assert_eq!(stats.nonfinite, 0, "non-finite samples");
+    film.to_rgb()
+}
+
+fn mean(px: &[Color]) -> Color {
+    px.iter().copied().sum::<Color>() / px.len() as f32
+}
+
+fn camera(origin: Vec3, target: Vec3, up: Vec3, fov: f32, res: u32) -> Camera {
+    Camera::perspective(
+        Camera::look_at(origin, target, up).unwrap(),
+        fov,
+        FovAxis::X,
+        res,
+        res,
+    )
+    .unwrap()
+}
+
+/// A rectangle centred at `c` with normal `n` (unit) and half-size `s`.
+fn rect(c: Vec3, n: Vec3, s: f32) -> Shape {
+    let q = Quat::from_rotation_arc(Vec3::Z, n);
+    Shape::rectangle(Affine3A::from_scale_rotation_translation(
+        Vec3::new(s, s, 1.0),
+        q,
+        c,
+    ))
+    .unwrap()
+}
+
+fn cuboid(c: Vec3, half: Vec3) -> Shape {
+    Shape::cuboid(Affine3A::from_scale_rotation_translation(
+        half,
+        Quat::IDENTITY,
+        c,
+    ))
+    .unwrap()
+}
+
+fn furnace(material: Material, integrator: Integrator) -> Scene {
+    let mut b = SceneBuilder::new("furnace");
+    let m = b.material(material).unwrap();
+    b.shape(Shape::sphere(Vec3::ZERO, 1.0).unwrap(), m).unwrap();
+    b.light(Light::Constant {
+        radiance: Color::ONE,
+    })
+    .unwrap();
+    b.camera(camera(Vec3::new(0.0, 0.0, 4.0), Vec3::ZERO, Vec3::Y, 30.0, 16));
+    b.integrator(integrator);
+    b.build().unwrap()
+}
+
+/// A glass (or mirror) sphere in a uniform environment of radiance 1 must vanish: every pixel reads 1.
+/// Holds for every Fresnel model, because choosing reflection with probability R conserves energy
+/// whatever R is.
+#[test]
+fn white_furnace_dielectric_and_mirror() {
+    let mut cases: Vec<(String, Material)> = FresnelModel::ALL
+        .iter()
+        .map(|&m| {
+            (
+                format!("glass/{m}"),
+                Material::Dielectric(Dielectric::new(1.5, 1.0).with_fresnel(m)),
+            )
+        })
+        .collect();
+    cases.push(("mirror".into(), Material::Conductor(Conductor::mirror())));
+    for (name, material) in cases {
+        let scene = furnace(material.clone(), PATH_NO_RR);
+        for (i, p) in render(&scene, 64).iter().enumerate() {
+            for c in p.to_array() {
+                assert!((c - 1.0).abs() <= 0.01, "{name}: pixel {i} reads {c}, expected 1 ± 1%");
+            }
+        }
+        // Russian roulette from the first bounce keeps the image unbiased (only noisier).
+        let rr = Integrator::Path {
+            max_depth: 256,
+            rr_depth: 1,
+            hide_emitters: false,
+        };
+        let m = mean(&render(&furnace(material, rr), 64));
+        for c in m.to_array() {
+            assert!((c - 1.0).abs() <= 0.01, "{name} with roulette: mean {c}, expected 1 ± 1%");
+        }
+    }
+}
+
+/// Whitted's deterministic R/T tree conserves energy too.
+#[test]
+fn white_furnace_whitted() {
+    let scene = furnace(
+        Material::Dielectric(Dielectric::new(1.5, 1.0)),
+        Integrator::Whitted { max_depth: 40 },
+    );
+    for p in render(&scene, 1) {
+        assert!((p.x - 1.0).abs() < 2e-3, "whitted furnace reads {p}");
+    }
+}
+
+/// A camera inside glass (η = 1.5) looks straight up through the flat top at a sky of radiance 1.
+/// Radiance scales by (η1/η2)² = 2.25 on the way out and loses R0: it reads 2.25 (1 − R0) = 2.16.
+/// A black floor inside the glass stands in for the rest of the half-space (reflected light is lost).
+fn boundary_scene(integrator: Integrator) -> Scene {
+    let mut b = SceneBuilder::new("boundary");
+    let glass = b.material(Material::Dielectric(Dielectric::new(1.5, 1.0))).unwrap();
+    let black = b.material(Material::Diffuse(Diffuse::new(Color::ZERO))).unwrap();
+    b.shape(cuboid(Vec3::new(0.0, -50.0, 0.0), Vec3::splat(50.0)), glass)
+        .unwrap();
+    b.shape(rect(Vec3::new(0.0, -2.0, 0.0), Vec3::Y, 10.0), black)
+        .unwrap();
+    b.light(Light::Constant {
+        radiance: Color::ONE,
+    })
+    .unwrap();
+    b.camera(camera(
+        Vec3::new(0.0, -1.0, 0.0),
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::Z,
+        2.0,
+        8,
+    ));
+    b.integrator(integrator);
+    b.build().unwrap()
+}
+
+#[test]
+fn radiance_scales_by_eta_squared_across_a_boundary() {
+    let expected = 2.25 * (1.0 - r0(1.5f32, 1.0));
+    assert!((expected - 2.16).abs() < 1e-6);
+    let path = mean(&render(&boundary_scene(PATH_DEEP), 512));
+    for c in path.to_array() {
+        assert!((c / expected - 1.0).abs() < 0.01, "path: {c}, expected {expected} ± 1%");
+    }
+    for p in render(&boundary_scene(Integrator::whitted()), 1) {
+        assert!((p.x / expected - 1.0).abs() < 1e-3, "whitted: {p}, expected {expected}");
+    }
+}
+
+/// A glass slab (η = 1.5) at normal incidence in front of a radiance-1 emitter, black elsewhere:
+/// summed over interreflections it transmits (1 − R0)/(1 + R0) = 0.923.
+fn slab_scene(integrator: Integrator) -> Scene {
+    let mut b = SceneBuilder::new("slab");
+    let glass = b.material(Material::Dielectric(Dielectric::new(1.5, 1.0))).unwrap();
+    let black = b.material(Material::Diffuse(Diffuse::new(Color::ZERO))).unwrap();
+    b.shape(cuboid(Vec3::ZERO, Vec3::new(20.0, 20.0, 0.1)), glass)
+        .unwrap();
+    b.emitter(rect(Vec3::new(0.0, 0.0, -3.0), Vec3::Z, 50.0), black, Color::ONE)
+        .unwrap();
+    b.camera(camera(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, 1.0, 16));
+    b.integrator(integrator);
+    b.build().unwrap()
+}
+
+#[test]
+fn slab_transmits_one_minus_r0_over_one_plus_r0() {
+    let r = r0(1.5f32, 1.0);
+    let expected = (1.0 - r) / (1.0 + r);
+    assert!((expected - 0.923).abs() < 1e-3);
+    let m = mean(&render(&slab_scene(PATH_DEEP), 256));
+    for c in m.to_array() {
+        assert!((c / expected - 1.0).abs() < 0.005, "path slab: {c}, expected {expected} ± 0.5%");
+    }
+    for p in render(&slab_scene(Integrator::Whitted { max_depth: 32 }), 1) {
+        assert!((p.x / expected - 1.0).abs() < 1e-4, "whitted slab: {p}, expected {expected}");
+    }
+}
+
+/// Inside glass, looking at the top face at 60° (> θc = 41.8°), only the reflection is seen: an emitter
+/// of radiance 0.5 inside the glass, never the bright sky (radiance 1, which would arrive × 2.25).
+#[test]
+fn beyond_the_critical_angle_only_reflection_is_seen() {
+    for integrator in [PATH_DEEP, Integrator::whitted()] {
+        let mut b = SceneBuilder::new("tir");
+        let glass = b.material(Material::Dielectric(Dielectric::new(1.5, 1.0))).unwrap();
+        let black = b.material(Material::Diffuse(Diffuse::new(Color::ZERO))).unwrap();
+        b.shape(cuboid(Vec3::new(0.0, -50.0, 0.0), Vec3::splat(50.0)), glass)
+            .unwrap();
+        b.emitter(rect(Vec3::new(6.0, -3.0, 0.0), -Vec3::X, 10.0), black, Color::splat(0.5))
+            .unwrap();
+        b.light(Light::Constant {
+            radiance: Color::ONE,
+        })
+        .unwrap();
+        let dir = Vec3::new(60f32.to_radians().sin(), 60f32.to_radians().cos(), 0.0);
+        let origin = Vec3::new(0.0, -1.0, 0.0);
+        b.camera(camera(origin, origin + dir, Vec3::Z, 5.0, 8));
+        b.integrator(integrator);
+        let scene = b.build().unwrap();
+        for p in render(&scene, 16) {
+            for c in p.to_array() {
+                assert!((c - 0.5).abs() < 1e-4, "{}: {c}, expected exactly the reflected 0.5", integrator.name());
+            }
+        }
+    }
+}
+
+/// Whitted: a diffuse floor lit by a point light reads the same seen directly and seen in a perfect
+/// mirror; in a gold mirror it reads gold's Fresnel reflectance at the mirror's angle times that.
+#[test]
+fn whitted_mirror_shows_the_same_radiance() {
+    let light_pos = Vec3::new(0.0, 2.0, 0.0);
+    let intensity = 10.0;
+    let rho = 0.5;
+    // The floor point P = origin, lit from straight above at distance 2.
+    let expected = rho / std::f32::consts::PI * intensity / 4.0;
+    let build = |mirror: Option<Material>, cam: Camera| {
+        let mut b = SceneBuilder::new("mirror");
+        let white = b.material(Material::Diffuse(Diffuse::new(Color::splat(rho)))).unwrap();
+        b.shape(rect(Vec3::ZERO, Vec3::Y, 5.0), white).unwrap();
+        if let Some(m) = mirror {
+            let m = b.material(m).unwrap();
+            // A vertical mirror in the plane x = 1, facing −x, above the floor.
+            let s = Shape::rectangle(Affine3A::from_scale_rotation_translation(
+                Vec3::new(3.0, 1.4, 1.0),
+                Quat::from_rotation_y(-FRAC_PI_2),
+                Vec3::new(1.0, 1.5, 0.0),
+            ))
+            .unwrap();
+            b.shape(s, m).unwrap();
+        }
+        b.light(Light::Point {
+            position: light_pos,
+            intensity: Color::splat(intensity),
+        })
+        .unwrap();
+        b.camera(cam);
+        b.integrator(Integrator::whitted());
+        b.build().unwrap()
+    };
+    let centre = |scene: &Scene| {
+        let s = RenderSettings {
+            crop: Some([4, 4, 5, 5]),
+            ..settings(4)
+        };
+        scene.render(&s).unwrap().0.to_rgb()[0]
+    };
+    let direct = centre(&build(
+        None,
+        camera(Vec3::new(0.0, 1.0, -1.0), Vec3::ZERO, Vec3::Y, 0.2, 9),
+    ));
+    // P's mirror image across x = 1 is (2, 0, 0): aiming at it from (0, 1, 0) reflects onto P.
+    let mirror_cam = camera(Vec3::new(0.0, 1.0, 0.0), Vec3::new(2.0, 0.0, 0.0), Vec3::Y, 0.2, 9);
+    let seen_in_mirror = centre(&build(Some(Material::Conductor(Conductor::mirror())), mirror_cam.clone()));
+    let seen_in_gold = centre(&build(
+        Some(Material::Conductor(Conductor::metal(
+            snell_render::showcase::GOLD_ETA,
+            snell_render::showcase::GOLD_K,
+        ))),
+        mirror_cam,
+    ));
+    assert!((direct.x / expected - 1.0).abs() < 2e-3, "direct {direct} vs {expected}");
+    assert!((seen_in_mirror.x / direct.x - 1.0).abs() < 2e-3, "mirror {seen_in_mirror} vs direct {direct}");
+    let cos = 2.0 / 5f32.sqrt();
+    let eta = snell_render::showcase::GOLD_ETA.to_array();
+    let k = snell_render::showcase::GOLD_K.to_array();
+    for c in 0..3 {
+        let r = conductor_reflectance(cos, 1.0, eta[c], k[c]);
+        let got = seen_in_gold.to_array()[c];
+        assert!((got / (r * direct.x) - 1.0).abs() < 2e-3, "gold channel {c}: {got} vs {}", r * direct.x);
+    }
+}
+
+/// Russian roulette must use the throughput with the (η1/η2)² radiance scaling undone: inside glass the
+/// throughput is 1/2.25 of the energy actually carried, and roulette on it would kill more than half the
+/// paths there (still unbiased, but far noisier). In the furnace the per-sample spread shows which.
+#[test]
+fn roulette_is_not_skewed_by_radiance_scaling() {
+    let rr = Integrator::Path {
+        max_depth: 256,
+        rr_depth: 1,
+        hide_emitters: false,
+    };
+    let scene = furnace(Material::Dielectric(Dielectric::new(1.5, 1.0)), rr);
+    let px = render(&scene, 1);
+    let m = mean(&px).x;
+    let var = px.iter().map(|p| (p.x - m).powi(2)).sum::<f32>() / px.len() as f32;
+    // Unskewed: about 0.33 where the sphere covers the pixel; skewed by 1/2.25: about 1.2.
+    assert!(var.sqrt() < 0.6, "per-sample standard deviation {} says roulette is skewed", var.sqrt());
+}
