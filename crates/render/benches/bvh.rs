@@ -1,0 +1,162 @@
+//! BVH build time and single-threaded ray throughput on a ~1.3M-triangle icosphere.
+//!
+//! `cargo bench -p snell-render --bench bvh`. Primary rays: a pinhole camera grid looking at the mesh.
+//! Incoherent rays: origins uniform on a sphere around the mesh, aimed at random points inside it.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
+use glam::{Affine3A, Vec3};
+use snell_render::accel::Geometry;
+use snell_render::bvh::Bvh;
+use snell_render::geometry::{Aabb, Ray};
+use snell_render::mesh::TriangleMesh;
+use snell_render::shape::Shape;
+
+const SUBDIVISIONS: u32 = 8; // 20 · 4⁸ = 1,310,720 triangles
+const RAYS: usize = 1 << 16;
+
+struct Rng(u64);
+
+impl Rng {
+    fn f(&mut self) -> f32 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
+    }
+    fn unit(&mut self) -> Vec3 {
+        loop {
+            let v = Vec3::new(self.f(), self.f(), self.f()) * 2.0 - 1.0;
+            let l = v.length_squared();
+            if l > 1e-4 && l <= 1.0 {
+                return v / l.sqrt();
+            }
+        }
+    }
+}
+
+/// A slightly bumpy icosphere, so the mesh is not trivially a sphere.
+fn mesh() -> TriangleMesh {
+    let mut m = TriangleMesh::icosphere(SUBDIVISIONS);
+    for p in &mut m.positions {
+        let bump = 1.0 + 0.05 * (9.0 * p.x).sin() * (7.0 * p.y).cos() * (5.0 * p.z).sin();
+        *p *= bump;
+    }
+    m.normals = None;
+    m
+}
+
+fn primary_rays(n_side: usize) -> Vec<Ray> {
+    let eye = Vec3::new(0.0, -0.5, 3.0);
+    let fwd = (Vec3::ZERO - eye).normalize();
+    let right = fwd.cross(Vec3::Y).normalize();
+    let up = right.cross(fwd);
+    let tan = (25f32.to_radians()).tan();
+    let mut rays = Vec::with_capacity(n_side * n_side);
+    for j in 0..n_side {
+        for i in 0..n_side {
+            let x = (2.0 * (i as f32 + 0.5) / n_side as f32 - 1.0) * tan;
+            let y = (1.0 - 2.0 * (j as f32 + 0.5) / n_side as f32) * tan;
+            rays.push(Ray::new(eye, (fwd + x * right + y * up).normalize()));
+        }
+    }
+    rays
+}
+
+fn incoherent_rays(n: usize) -> Vec<Ray> {
+    let mut rng = Rng(42);
+    (0..n)
+        .map(|_| {
+            let o = rng.unit() * 3.0;
+            let target = rng.unit() * rng.f().cbrt();
+            Ray::new(o, (target - o).normalize())
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let t0 = Instant::now();
+    let shape = Shape::mesh(mesh(), Affine3A::IDENTITY).expect("valid mesh");
+    let shape_time = t0.elapsed();
+    let tris = shape.primitive_count();
+    let bounds: Vec<Aabb> = (0..tris).map(|i| shape.primitive_bounds(i)).collect();
+    let centroids: Vec<Vec3> = bounds.iter().map(Aabb::centroid).collect();
+
+    let t0 = Instant::now();
+    let geo = Geometry::new(vec![shape.clone()]).expect("geometry");
+    let geo_time = t0.elapsed();
+    let bvh = geo.bvh();
+    let leaves = bvh.nodes().filter(|n| n.is_leaf() && n.count > 0).count();
+    let shape_bytes = tris * (12 + 4) + tris / 2 * 12; // indices + area CDF + vertices (V ≈ T/2)
+    println!(
+        "bvh bench: {tris} triangles; Shape::mesh {:.0} ms; Geometry::new {:.0} ms; {} nodes ({leaves} \
+         leaves, {:.2} tris/leaf), SAH cost {:.1}",
+        shape_time.as_secs_f64() * 1e3,
+        geo_time.as_secs_f64() * 1e3,
+        bvh.node_count(),
+        tris as f64 / leaves as f64,
+        bvh.sah_cost()
+    );
+    println!(
+        "bvh bench: bytes/triangle: nodes {:.1} + prim index 4 + slot triangles {:.1} = {:.1} in the \
+         accelerator; shape's own mesh arrays ≈ {:.1} more",
+        (bvh.node_count() * 32) as f64 / tris as f64,
+        (geo.accel_memory_bytes() - bvh.memory_bytes()) as f64 / tris as f64,
+        geo.accel_memory_bytes() as f64 / tris as f64,
+        shape_bytes as f64 / tris as f64
+    );
+
+    let mut g = c.benchmark_group("bvh");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(4));
+    g.throughput(criterion::Throughput::Elements(tris as u64));
+    g.bench_function("build_1.3M_tris", |b| {
+        b.iter(|| black_box(Bvh::build(black_box(&bounds), black_box(&centroids))))
+    });
+
+    for (name, rays) in [
+        ("primary_rays", primary_rays(256)),
+        ("incoherent_rays", incoherent_rays(RAYS)),
+    ] {
+        let hits = rays
+            .iter()
+            .filter(|r| geo.intersect(r, f32::INFINITY).is_some())
+            .count();
+        println!(
+            "bvh bench: {name}: {} rays, {:.1}% hit",
+            rays.len(),
+            100.0 * hits as f64 / rays.len() as f64
+        );
+        g.throughput(Throughput::Elements(rays.len() as u64));
+        g.bench_function(format!("{name}_closest"), |b| {
+            b.iter_batched(
+                || (),
+                |_| {
+                    let mut n = 0u32;
+                    for r in &rays {
+                        n += geo.intersect(r, f32::INFINITY).is_some() as u32;
+                    }
+                    black_box(n)
+                },
+                BatchSize::SmallInput,
+            )
+        });
+        g.bench_function(format!("{name}_occluded"), |b| {
+            b.iter(|| {
+                let mut n = 0u32;
+                for r in &rays {
+                    n += geo.occluded(r, f32::INFINITY) as u32;
+                }
+                black_box(n)
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
