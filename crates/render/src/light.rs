@@ -72,10 +72,18 @@ impl EnvMap {
     /// An environment map from a linear-RGB image, rotated by `to_world` and multiplied by `scale`.
     pub fn new(image: Arc<Image>, to_world: Affine3A, scale: f32) -> Result<Self, RenderError> {
         if image.width == 0 || image.height == 0 {
-            return Err(RenderError::invalid("envmap resolution", "0", "at least 1×1"));
+            return Err(RenderError::invalid(
+                "envmap resolution",
+                "0",
+                "at least 1×1",
+            ));
         }
         if !(scale.is_finite() && scale >= 0.0) {
-            return Err(RenderError::invalid("envmap scale", scale, "a finite number ≥ 0"));
+            return Err(RenderError::invalid(
+                "envmap scale",
+                scale,
+                "a finite number ≥ 0",
+            ));
         }
         let (w, h) = (image.width as usize, image.height as usize);
         let mut func = Vec::with_capacity(w * h);
@@ -84,7 +92,11 @@ impl EnvMap {
             for x in 0..w {
                 let p = image.pixels[y * w + x];
                 let lum = 0.2126 * p.x + 0.7152 * p.y + 0.0722 * p.z;
-                func.push(if lum.is_finite() { lum.max(0.0) * sin_theta } else { 0.0 });
+                func.push(if lum.is_finite() {
+                    lum.max(0.0) * sin_theta
+                } else {
+                    0.0
+                });
             }
         }
         let distribution = Arc::new(Distribution2D::new(&func, w, h)?);
@@ -99,7 +111,10 @@ impl EnvMap {
 
     /// Mitsuba's mapping: local direction (x, y, z), y up → (u, v) = (atan2(x, −z)/2π, acos(y)/π).
     fn uv(&self, world_dir: Vec3) -> Vec2 {
-        let v = self.to_local.transform_vector3(world_dir).normalize_or_zero();
+        let v = self
+            .to_local
+            .transform_vector3(world_dir)
+            .normalize_or_zero();
         let u = v.x.atan2(-v.z) * (0.5 / PI);
         Vec2::new(u - u.floor(), v.y.clamp(-1.0, 1.0).acos() / PI)
     }
@@ -248,12 +263,14 @@ impl Light {
         };
         let to = p_light - p;
         let d2 = to.length_squared();
+        if d2.is_nan() || d2 <= 0.0 {
+            return 0.0;
+        }
         let cos_light = -(to / d2.sqrt()).dot(n_light);
-        if cos_light <= 0.0 || !(d2 > 0.0) {
+        if cos_light <= 0.0 {
             return 0.0;
         }
         let pdf = s.pdf_area() * d2 / cos_light;
         if pdf.is_finite() { pdf } else { 0.0 }
     }
 }
-

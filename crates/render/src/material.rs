@@ -137,5 +137,9 @@ fn front_facing(d: Vec3, hit: &SurfaceHit) -> SurfaceHit {
 /// The shading normal made consistent with the geometric normal's side (`ns · ng ≥ 0`).
 #[inline]
 pub(crate) fn shading_normal(hit: &SurfaceHit) -> Vec3 {
-    if hit.ns.dot(hit.ng) < 0.0 { -hit.ns } else { hit.ns }
+    if hit.ns.dot(hit.ng) < 0.0 {
+        -hit.ns
+    } else {
+        hit.ns
+    }
 }

@@ -85,10 +85,18 @@ impl SceneBuilder {
     }
 
     /// Adds a shape that also emits `radiance` from its front side (an area light).
-    pub fn emitter(&mut self, shape: Shape, material: u32, radiance: Color) -> Result<u32, RenderError> {
+    pub fn emitter(
+        &mut self,
+        shape: Shape,
+        material: u32,
+        radiance: Color,
+    ) -> Result<u32, RenderError> {
         check_color("area radiance", radiance)?;
         let id = self.shape(shape, material)?;
-        self.lights.push(Light::Area { shape: id, radiance });
+        self.lights.push(Light::Area {
+            shape: id,
+            radiance,
+        });
         self.shape_light[id as usize] = Some(self.lights.len() as u32 - 1);
         Ok(id)
     }
@@ -118,7 +126,11 @@ impl SceneBuilder {
             } => {
                 check_color("directional irradiance", *irradiance)?;
                 if !(direction.is_finite() && direction.length() > 0.0) {
-                    return Err(RenderError::invalid("light direction", direction, "a non-zero vector"));
+                    return Err(RenderError::invalid(
+                        "light direction",
+                        direction,
+                        "a non-zero vector",
+                    ));
                 }
             }
             Light::Constant { radiance } => check_color("constant radiance", *radiance)?,
@@ -195,7 +207,11 @@ fn check_ior(what: &str, v: f32) -> Result<(), RenderError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(RenderError::invalid(what, v, "a finite index of refraction > 0"))
+        Err(RenderError::invalid(
+            what,
+            v,
+            "a finite index of refraction > 0",
+        ))
     }
 }
 
@@ -207,7 +223,11 @@ fn validate_material(m: &Material) -> Result<(), RenderError> {
                 check_color("conductor eta", eta)?;
                 check_color("conductor k", k)?;
                 if eta.min_element() <= 0.0 && k.min_element() <= 0.0 {
-                    return Err(RenderError::invalid("conductor eta/k", eta, "eta > 0 or k > 0"));
+                    return Err(RenderError::invalid(
+                        "conductor eta/k",
+                        eta,
+                        "eta > 0 or k > 0",
+                    ));
                 }
             }
             check_color("specular_reflectance", c.specular_reflectance)

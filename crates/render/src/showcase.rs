@@ -35,14 +35,18 @@ pub fn showcase() -> Result<Scene, RenderError> {
 /// Mitsuba's gold (Au) at the RGB wavelengths: complex index η + iκ.
 pub const GOLD_ETA: Color = Color::new(0.143_119, 0.374_957, 1.442_479);
 /// Imaginary part of gold's index.
-pub const GOLD_K: Color = Color::new(3.983_160, 2.385_721, 1.603_215);
+pub const GOLD_K: Color = Color::new(3.983_16, 2.385_721, 1.603_215);
 
 /// The showcase at another resolution.
 pub fn showcase_with(width: u32, height: u32) -> Result<Scene, RenderError> {
     let mut b = SceneBuilder::new("snell");
     let white = b.material(Material::Diffuse(Diffuse::new(Color::splat(0.73))))?;
-    let red = b.material(Material::Diffuse(Diffuse::new(Color::new(0.63, 0.065, 0.05))))?;
-    let green = b.material(Material::Diffuse(Diffuse::new(Color::new(0.14, 0.45, 0.091))))?;
+    let red = b.material(Material::Diffuse(Diffuse::new(Color::new(
+        0.63, 0.065, 0.05,
+    ))))?;
+    let green = b.material(Material::Diffuse(Diffuse::new(Color::new(
+        0.14, 0.45, 0.091,
+    ))))?;
     let floor = b.material(Material::Diffuse(Diffuse {
         reflectance: Texture::Checkerboard {
             color0: Color::splat(0.75),
@@ -93,7 +97,13 @@ pub fn showcase_with(width: u32, height: u32) -> Result<Scene, RenderError> {
         Vec3::new(0.0, 0.62, 0.0),
         Vec3::Y,
     )?;
-    b.camera(Camera::perspective(to_world, 39.0, FovAxis::X, width, height)?);
+    b.camera(Camera::perspective(
+        to_world,
+        39.0,
+        FovAxis::X,
+        width,
+        height,
+    )?);
     b.integrator(Integrator::Path {
         max_depth: 12,
         rr_depth: 5,

@@ -54,7 +54,9 @@ impl Texture {
     pub fn max_value(&self) -> f32 {
         match self {
             Texture::Constant(c) => c.max_element(),
-            Texture::Checkerboard { color0, color1, .. } => color0.max_element().max(color1.max_element()),
+            Texture::Checkerboard { color0, color1, .. } => {
+                color0.max_element().max(color1.max_element())
+            }
             Texture::Bitmap { image, .. } => image
                 .pixels
                 .iter()

@@ -62,7 +62,11 @@ fn showcase_is_bit_identical_across_threads_crops_and_sample_ranges() {
             ..base.clone()
         }))
         .unwrap();
-    assert_eq!(bits(&whole), bits(&ranges), "two sample ranges merged vs whole");
+    assert_eq!(
+        bits(&whole),
+        bits(&ranges),
+        "two sample ranges merged vs whole"
+    );
     assert_ne!(
         bits(&whole),
         bits(&run(RenderSettings {
@@ -86,8 +90,17 @@ fn showcase_renders_finite_with_both_integrators() {
         let (film, stats) = scene.render(&s).unwrap();
         assert_eq!(stats.nonfinite, 0, "{}", integrator.name());
         let img = film.full_image();
-        assert!(img.pixels.iter().all(|p| p.is_finite() && p.min_element() >= 0.0));
-        let mean: f32 = img.pixels.iter().map(|p| p.element_sum()).sum::<f32>() / img.pixels.len() as f32;
-        assert!(mean > 0.05, "{}: the showcase should not be black (mean {mean})", integrator.name());
+        assert!(
+            img.pixels
+                .iter()
+                .all(|p| p.is_finite() && p.min_element() >= 0.0)
+        );
+        let mean: f32 =
+            img.pixels.iter().map(|p| p.element_sum()).sum::<f32>() / img.pixels.len() as f32;
+        assert!(
+            mean > 0.05,
+            "{}: the showcase should not be black (mean {mean})",
+            integrator.name()
+        );
     }
 }

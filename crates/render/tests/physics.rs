@@ -85,7 +85,13 @@ fn furnace(material: Material, integrator: Integrator) -> Scene {
         radiance: Color::ONE,
     })
     .unwrap();
-    b.camera(camera(Vec3::new(0.0, 0.0, 4.0), Vec3::ZERO, Vec3::Y, 30.0, 16));
+    b.camera(camera(
+        Vec3::new(0.0, 0.0, 4.0),
+        Vec3::ZERO,
+        Vec3::Y,
+        30.0,
+        16,
+    ));
     b.integrator(integrator);
     b.build().unwrap()
 }
@@ -109,7 +115,10 @@ fn white_furnace_dielectric_and_mirror() {
         let scene = furnace(material.clone(), PATH_NO_RR);
         for (i, p) in render(&scene, 64).iter().enumerate() {
             for c in p.to_array() {
-                assert!((c - 1.0).abs() <= 0.01, "{name}: pixel {i} reads {c}, expected 1 ± 1%");
+                assert!(
+                    (c - 1.0).abs() <= 0.01,
+                    "{name}: pixel {i} reads {c}, expected 1 ± 1%"
+                );
             }
         }
         // Russian roulette from the first bounce keeps the image unbiased (only noisier).
@@ -120,7 +129,10 @@ fn white_furnace_dielectric_and_mirror() {
         };
         let m = mean(&render(&furnace(material, rr), 64));
         for c in m.to_array() {
-            assert!((c - 1.0).abs() <= 0.01, "{name} with roulette: mean {c}, expected 1 ± 1%");
+            assert!(
+                (c - 1.0).abs() <= 0.01,
+                "{name} with roulette: mean {c}, expected 1 ± 1%"
+            );
         }
     }
 }
@@ -142,8 +154,12 @@ fn white_furnace_whitted() {
 /// A black floor inside the glass stands in for the rest of the half-space (reflected light is lost).
 fn boundary_scene(integrator: Integrator) -> Scene {
     let mut b = SceneBuilder::new("boundary");
-    let glass = b.material(Material::Dielectric(Dielectric::new(1.5, 1.0))).unwrap();
-    let black = b.material(Material::Diffuse(Diffuse::new(Color::ZERO))).unwrap();
+    let glass = b
+        .material(Material::Dielectric(Dielectric::new(1.5, 1.0)))
+        .unwrap();
+    let black = b
+        .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
+        .unwrap();
     b.shape(cuboid(Vec3::new(0.0, -50.0, 0.0), Vec3::splat(50.0)), glass)
         .unwrap();
     b.shape(rect(Vec3::new(0.0, -2.0, 0.0), Vec3::Y, 10.0), black)
@@ -169,10 +185,16 @@ fn radiance_scales_by_eta_squared_across_a_boundary() {
     assert!((expected - 2.16).abs() < 1e-6);
     let path = mean(&render(&boundary_scene(PATH_DEEP), 512));
     for c in path.to_array() {
-        assert!((c / expected - 1.0).abs() < 0.01, "path: {c}, expected {expected} ± 1%");
+        assert!(
+            (c / expected - 1.0).abs() < 0.01,
+            "path: {c}, expected {expected} ± 1%"
+        );
     }
     for p in render(&boundary_scene(Integrator::whitted()), 1) {
-        assert!((p.x / expected - 1.0).abs() < 1e-3, "whitted: {p}, expected {expected}");
+        assert!(
+            (p.x / expected - 1.0).abs() < 1e-3,
+            "whitted: {p}, expected {expected}"
+        );
     }
 }
 
@@ -180,13 +202,27 @@ fn radiance_scales_by_eta_squared_across_a_boundary() {
 /// summed over interreflections it transmits (1 − R0)/(1 + R0) = 0.923.
 fn slab_scene(integrator: Integrator) -> Scene {
     let mut b = SceneBuilder::new("slab");
-    let glass = b.material(Material::Dielectric(Dielectric::new(1.5, 1.0))).unwrap();
-    let black = b.material(Material::Diffuse(Diffuse::new(Color::ZERO))).unwrap();
+    let glass = b
+        .material(Material::Dielectric(Dielectric::new(1.5, 1.0)))
+        .unwrap();
+    let black = b
+        .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
+        .unwrap();
     b.shape(cuboid(Vec3::ZERO, Vec3::new(20.0, 20.0, 0.1)), glass)
         .unwrap();
-    b.emitter(rect(Vec3::new(0.0, 0.0, -3.0), Vec3::Z, 50.0), black, Color::ONE)
-        .unwrap();
-    b.camera(camera(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, 1.0, 16));
+    b.emitter(
+        rect(Vec3::new(0.0, 0.0, -3.0), Vec3::Z, 50.0),
+        black,
+        Color::ONE,
+    )
+    .unwrap();
+    b.camera(camera(
+        Vec3::new(0.0, 0.0, 5.0),
+        Vec3::ZERO,
+        Vec3::Y,
+        1.0,
+        16,
+    ));
     b.integrator(integrator);
     b.build().unwrap()
 }
@@ -198,10 +234,16 @@ fn slab_transmits_one_minus_r0_over_one_plus_r0() {
     assert!((expected - 0.923).abs() < 1e-3);
     let m = mean(&render(&slab_scene(PATH_DEEP), 256));
     for c in m.to_array() {
-        assert!((c / expected - 1.0).abs() < 0.005, "path slab: {c}, expected {expected} ± 0.5%");
+        assert!(
+            (c / expected - 1.0).abs() < 0.005,
+            "path slab: {c}, expected {expected} ± 0.5%"
+        );
     }
     for p in render(&slab_scene(Integrator::Whitted { max_depth: 32 }), 1) {
-        assert!((p.x / expected - 1.0).abs() < 1e-4, "whitted slab: {p}, expected {expected}");
+        assert!(
+            (p.x / expected - 1.0).abs() < 1e-4,
+            "whitted slab: {p}, expected {expected}"
+        );
     }
 }
 
@@ -211,12 +253,20 @@ fn slab_transmits_one_minus_r0_over_one_plus_r0() {
 fn beyond_the_critical_angle_only_reflection_is_seen() {
     for integrator in [PATH_DEEP, Integrator::whitted()] {
         let mut b = SceneBuilder::new("tir");
-        let glass = b.material(Material::Dielectric(Dielectric::new(1.5, 1.0))).unwrap();
-        let black = b.material(Material::Diffuse(Diffuse::new(Color::ZERO))).unwrap();
+        let glass = b
+            .material(Material::Dielectric(Dielectric::new(1.5, 1.0)))
+            .unwrap();
+        let black = b
+            .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
+            .unwrap();
         b.shape(cuboid(Vec3::new(0.0, -50.0, 0.0), Vec3::splat(50.0)), glass)
             .unwrap();
-        b.emitter(rect(Vec3::new(6.0, -3.0, 0.0), -Vec3::X, 10.0), black, Color::splat(0.5))
-            .unwrap();
+        b.emitter(
+            rect(Vec3::new(6.0, -3.0, 0.0), -Vec3::X, 10.0),
+            black,
+            Color::splat(0.5),
+        )
+        .unwrap();
         b.light(Light::Constant {
             radiance: Color::ONE,
         })
@@ -228,7 +278,11 @@ fn beyond_the_critical_angle_only_reflection_is_seen() {
         let scene = b.build().unwrap();
         for p in render(&scene, 16) {
             for c in p.to_array() {
-                assert!((c - 0.5).abs() < 1e-4, "{}: {c}, expected exactly the reflected 0.5", integrator.name());
+                assert!(
+                    (c - 0.5).abs() < 1e-4,
+                    "{}: {c}, expected exactly the reflected 0.5",
+                    integrator.name()
+                );
             }
         }
     }
@@ -245,7 +299,9 @@ fn whitted_mirror_shows_the_same_radiance() {
     let expected = rho / std::f32::consts::PI * intensity / 4.0;
     let build = |mirror: Option<Material>, cam: Camera| {
         let mut b = SceneBuilder::new("mirror");
-        let white = b.material(Material::Diffuse(Diffuse::new(Color::splat(rho)))).unwrap();
+        let white = b
+            .material(Material::Diffuse(Diffuse::new(Color::splat(rho))))
+            .unwrap();
         b.shape(rect(Vec3::ZERO, Vec3::Y, 5.0), white).unwrap();
         if let Some(m) = mirror {
             let m = b.material(m).unwrap();
@@ -279,8 +335,17 @@ fn whitted_mirror_shows_the_same_radiance() {
         camera(Vec3::new(0.0, 1.0, -1.0), Vec3::ZERO, Vec3::Y, 0.2, 9),
     ));
     // P's mirror image across x = 1 is (2, 0, 0): aiming at it from (0, 1, 0) reflects onto P.
-    let mirror_cam = camera(Vec3::new(0.0, 1.0, 0.0), Vec3::new(2.0, 0.0, 0.0), Vec3::Y, 0.2, 9);
-    let seen_in_mirror = centre(&build(Some(Material::Conductor(Conductor::mirror())), mirror_cam.clone()));
+    let mirror_cam = camera(
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::new(2.0, 0.0, 0.0),
+        Vec3::Y,
+        0.2,
+        9,
+    );
+    let seen_in_mirror = centre(&build(
+        Some(Material::Conductor(Conductor::mirror())),
+        mirror_cam.clone(),
+    ));
     let seen_in_gold = centre(&build(
         Some(Material::Conductor(Conductor::metal(
             snell_render::showcase::GOLD_ETA,
@@ -288,15 +353,25 @@ fn whitted_mirror_shows_the_same_radiance() {
         ))),
         mirror_cam,
     ));
-    assert!((direct.x / expected - 1.0).abs() < 2e-3, "direct {direct} vs {expected}");
-    assert!((seen_in_mirror.x / direct.x - 1.0).abs() < 2e-3, "mirror {seen_in_mirror} vs direct {direct}");
+    assert!(
+        (direct.x / expected - 1.0).abs() < 2e-3,
+        "direct {direct} vs {expected}"
+    );
+    assert!(
+        (seen_in_mirror.x / direct.x - 1.0).abs() < 2e-3,
+        "mirror {seen_in_mirror} vs direct {direct}"
+    );
     let cos = 2.0 / 5f32.sqrt();
     let eta = snell_render::showcase::GOLD_ETA.to_array();
     let k = snell_render::showcase::GOLD_K.to_array();
     for c in 0..3 {
         let r = conductor_reflectance(cos, 1.0, eta[c], k[c]);
         let got = seen_in_gold.to_array()[c];
-        assert!((got / (r * direct.x) - 1.0).abs() < 2e-3, "gold channel {c}: {got} vs {}", r * direct.x);
+        assert!(
+            (got / (r * direct.x) - 1.0).abs() < 2e-3,
+            "gold channel {c}: {got} vs {}",
+            r * direct.x
+        );
     }
 }
 
@@ -315,5 +390,9 @@ fn roulette_is_not_skewed_by_radiance_scaling() {
     let m = mean(&px).x;
     let var = px.iter().map(|p| (p.x - m).powi(2)).sum::<f32>() / px.len() as f32;
     // Unskewed: about 0.33 where the sphere covers the pixel; skewed by 1/2.25: about 1.2.
-    assert!(var.sqrt() < 0.6, "per-sample standard deviation {} says roulette is skewed", var.sqrt());
+    assert!(
+        var.sqrt() < 0.6,
+        "per-sample standard deviation {} says roulette is skewed",
+        var.sqrt()
+    );
 }

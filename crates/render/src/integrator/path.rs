@@ -59,7 +59,9 @@ pub(super) fn radiance(
                     let le = env.environment_radiance(ray.d);
                     let w = match prev.bsdf_pdf {
                         None => 1.0,
-                        Some(bp) => power_heuristic(1, bp, 1, light_select_pdf * env.environment_pdf(ray.d)),
+                        Some(bp) => {
+                            power_heuristic(1, bp, 1, light_select_pdf * env.environment_pdf(ray.d))
+                        }
                     };
                     l += throughput * le * w;
                 }
@@ -122,7 +124,7 @@ pub(super) fn radiance(
         let Some(bs) = material.sample(d, &hit, u1, u2) else {
             break;
         };
-        if !(bs.pdf > 0.0) || !bs.weight.is_finite() {
+        if bs.pdf.is_nan() || bs.pdf <= 0.0 || !bs.weight.is_finite() {
             break; // a zero pdf or a grazing degenerate sample ends the path instead of producing NaN
         }
         throughput *= bs.weight;

@@ -30,7 +30,10 @@ fn trace(
 ) -> Color {
     *rays += 1;
     let Some(hit) = scene.intersect(ray, t_max) else {
-        return scene.environment().map(|l| l.environment_radiance(ray.d)).sum();
+        return scene
+            .environment()
+            .map(|l| l.environment_radiance(ray.d))
+            .sum();
     };
     let d = ray.d;
     let mut l = emitted(scene, &hit, d);
@@ -42,7 +45,16 @@ fn trace(
         for b in material.branches(d, &hit) {
             if b.weight.max_element() > 0.0 {
                 let next = spawn_ray(&hit, b.wi);
-                l += b.weight * trace(scene, &next, f32::INFINITY, depth + 1, max_depth, sampler, rays);
+                l += b.weight
+                    * trace(
+                        scene,
+                        &next,
+                        f32::INFINITY,
+                        depth + 1,
+                        max_depth,
+                        sampler,
+                        rays,
+                    );
             }
         }
     }
@@ -59,8 +71,18 @@ fn emitted(scene: &Scene, hit: &SurfaceHit, d: Vec3) -> Color {
 
 /// Σ over point, directional and area lights of Li · cos θ (one shadow ray each; area lights are
 /// sampled once per camera sample, so they converge with the sample count).
-fn direct(scene: &Scene, hit: &SurfaceHit, d: Vec3, sampler: &mut Sampler, rays: &mut u64) -> Color {
-    let n = if hit.ns.dot(hit.ng) < 0.0 { -hit.ns } else { hit.ns };
+fn direct(
+    scene: &Scene,
+    hit: &SurfaceHit,
+    d: Vec3,
+    sampler: &mut Sampler,
+    rays: &mut u64,
+) -> Color {
+    let n = if hit.ns.dot(hit.ng) < 0.0 {
+        -hit.ns
+    } else {
+        hit.ns
+    };
     let mut sum = Color::ZERO;
     for light in scene.lights() {
         if light.is_environment() {
