@@ -55,7 +55,8 @@ fn ratio_sqr<T: Real>(a: Complex<T>, b: Complex<T>) -> T {
     if den == T::ZERO {
         T::ZERO
     } else {
-        a.sub(b).norm_sqr() / den
+        // ≤ 1 in exact arithmetic for a passive medium (κ ≥ 0); rounding can give 1 + 1 ulp.
+        (a.sub(b).norm_sqr() / den).min(T::ONE)
     }
 }
 

@@ -81,6 +81,8 @@ impl<T: Real> Interface<T> {
     pub fn refract<V: Vector<Scalar = T>>(&self, i: V, n: V) -> Option<V> {
         if self.tir {
             None
+        } else if self.eta1 == self.eta2 {
+            Some(i) // bitwise: (22) would turn a −0.0 component of `i` into +0.0
         } else {
             Some(i * self.eta + n * (self.eta * self.cos_theta_i - self.cos_theta_t))
         }
