@@ -1,14 +1,17 @@
 //! How clean is the showcase? Renders it with two seeds and prints the RMSE between them in sRGB [0, 1]
 //! units (the README's goal: below 0.02), with the render time of each.
 //!
-//!     cargo run --release -p snell-render --example showcase_noise [SPP]
+//!     cargo run --release -p snell-render --example showcase_noise [SPP [DIFF.png [MAX_DEPTH]]]
 
 use snell_render::driver::RenderSettings;
 use snell_render::image_io::linear_to_srgb;
 use snell_render::showcase::showcase;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let scene = showcase()?;
+    let mut scene = showcase()?;
+    if let Some(d) = std::env::args().nth(3) {
+        scene.integrator = scene.integrator.with_max_depth(d.parse()?);
+    }
     let spp = match std::env::args().nth(1) {
         Some(s) => s.parse()?,
         None => scene.settings.spp,
@@ -33,6 +36,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|d| d * d)
         .sum();
     let rmse = (sum / (a.len() * 3) as f64).sqrt();
+    if let Some(path) = std::env::args().nth(2) {
+        // A picture of where the two renders differ (|difference| × 4, sRGB), to see where noise lives.
+        let mut diff = images[0].clone();
+        for (d, q) in diff.pixels.iter_mut().zip(b) {
+            for c in 0..3 {
+                d[c] = (srgb(d[c]) - srgb(q[c])).abs() * 4.0;
+            }
+            *d = d.powf(2.2);
+        }
+        snell_render::image_io::write_image(std::path::Path::new(&path), &diff, 0.0)?;
+    }
     println!("{spp} spp: RMSE between seeds 0 and 1 = {rmse:.4} (sRGB [0, 1] units)");
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! Random numbers and sample warps.
 //!
-//! - [`Sampler`]: a per-sample-seeded PCG32 generator. Every pixel sample `(seed, x, y, s)` gets its own
-//!   stream, so an image is bit-identical for any number of threads, tiles, crops or machines, and a
+//! - [`Sampler`]: per-sample Owen-scrambled Sobol points. Every pixel sample `(seed, x, y, s)` gets its
+//!   own numbers, so an image is bit-identical for any number of threads, tiles, crops or machines, and a
 //!   sample range `a..b` rendered alone draws exactly the numbers it would draw inside `0..spp`.
 //! - Warps from `[0,1)²` to disks, hemispheres, spheres, cones and triangles, each with its pdf (with
 //!   respect to area on the disk/triangle, solid angle on the sphere), as in pbrt-v4 §A.5 and Mitsuba 3's
@@ -31,42 +31,139 @@ fn splitmix64(mut z: u64) -> u64 {
 /// The PCG32 multiplier (O'Neill 2014, `pcg32` = XSH-RR output on a 64-bit LCG).
 const PCG_MULT: u64 = 6_364_136_223_846_793_005;
 
-/// A small, fast generator for one pixel sample.
+/// The random numbers of one pixel sample: an Owen-scrambled Sobol sequence (Burley 2020, "Practical
+/// Hash-based Owen Scrambling"), a function of (seed, pixel, sample index) alone.
 ///
-/// **Hand-written on purpose**: it is a dozen lines of PCG32 (O'Neill's `pcg32_srandom_r` /
-/// `pcg32_random_r`, XSH-RR output) seeded through SplitMix64, so images stay bit-identical across
-/// dependency upgrades (a `rand` release may change its algorithms; this never will without a
-/// deliberate edit, which would be a format change for partial films).
+/// Each call to [`Sampler::next_1d`] or [`Sampler::next_2d`] takes the next *dimension*. Dimension `d` of
+/// sample `s` is point `shuffle_d(s)` of the first (or first two) Sobol dimensions, Owen-scrambled with
+/// seeds hashed from (seed, pixel, d): every dimension is stratified over a pixel's samples (best at
+/// power-of-two sample counts), the shuffle decorrelates dimensions, and the samples of a pixel are still
+/// independent of threads, tiles, crops and machines. A sample range `a..b` rendered alone draws exactly
+/// the numbers it would draw inside `0..spp`: nothing depends on the sample count.
 ///
-/// `Sampler::new(seed, x, y, s)` hashes the render seed, the pixel and the sample index into the
-/// generator's state and stream selector; two different tuples give unrelated streams.
+/// **Hand-written on purpose** (a few dozen lines with SplitMix64 hashing), so images stay bit-identical
+/// across dependency upgrades; changing it changes every image, which is a format change for partial films.
 ///
 /// The render driver draws, in this order: `next_2d()` for the reconstruction-filter offset,
 /// `next_2d()` for the lens; everything after that belongs to the integrator.
 #[derive(Clone, Debug)]
 pub struct Sampler {
+    pixel_seed: u64,
+    index: u32,
+    dim: u32,
+}
+
+/// Burley's improved Laine–Karras permutation: a hash that only lets lower bits affect higher ones.
+#[inline]
+fn laine_karras(mut x: u32, seed: u32) -> u32 {
+    x ^= x.wrapping_mul(0x3d20_adea);
+    x = x.wrapping_add(seed);
+    x = x.wrapping_mul((seed >> 16) | 1);
+    x ^= x.wrapping_mul(0x0552_6c56);
+    x ^= x.wrapping_mul(0x53a2_2864);
+    x
+}
+
+/// Nested uniform (Owen) scrambling of a 32-bit fixed-point number in [0, 1).
+#[inline]
+fn owen_scramble(x: u32, seed: u32) -> u32 {
+    laine_karras(x.reverse_bits(), seed).reverse_bits()
+}
+
+/// Direction numbers of the second Sobol dimension: Pascal's triangle mod 2 (`v ← v ^ (v >> 1)`).
+const SOBOL_DIM1: [u32; 32] = {
+    let mut v = [0u32; 32];
+    let mut x: u32 = 1 << 31;
+    let mut i = 0;
+    while i < 32 {
+        v[i] = x;
+        x ^= x >> 1;
+        i += 1;
+    }
+    v
+};
+
+/// The second Sobol dimension (the first is `index.reverse_bits()`): the XOR of the direction numbers
+/// of the index's set bits.
+#[inline]
+fn sobol_dim1(mut index: u32) -> u32 {
+    let mut result = 0;
+    while index != 0 {
+        result ^= SOBOL_DIM1[index.trailing_zeros() as usize];
+        index &= index - 1;
+    }
+    result
+}
+
+/// 32 fixed-point bits to `[0, 1)`: the top 24 bits times 2⁻²⁴, so at most [`ONE_MINUS_EPSILON`].
+#[inline]
+fn to_unit(x: u32) -> f32 {
+    (x >> 8) as f32 * (1.0 / 16_777_216.0)
+}
+
+impl Sampler {
+    /// The numbers of sample `sample_index` of pixel (`pixel_x`, `pixel_y`) of a render with `seed`.
+    pub fn new(seed: u64, pixel_x: u32, pixel_y: u32, sample_index: u32) -> Sampler {
+        let pixel = (u64::from(pixel_y) << 32) | u64::from(pixel_x);
+        Sampler {
+            pixel_seed: splitmix64(splitmix64(seed) ^ pixel),
+            index: sample_index,
+            dim: 0,
+        }
+    }
+
+    /// Seeds for the next dimension: one for the index shuffle, two for the coordinates.
+    #[inline]
+    fn next_seeds(&mut self) -> (u32, u32, u32) {
+        let h =
+            splitmix64(self.pixel_seed ^ u64::from(self.dim).wrapping_mul(0xA076_1D64_78BD_642F));
+        let h2 = splitmix64(h);
+        self.dim = self.dim.wrapping_add(1);
+        (h as u32, (h >> 32) as u32, h2 as u32)
+    }
+
+    /// A number in `[0, 1)` (at most [`ONE_MINUS_EPSILON`], never 1): the next dimension.
+    #[inline]
+    pub fn next_1d(&mut self) -> f32 {
+        let (shuffle, sx, _) = self.next_seeds();
+        let i = owen_scramble(self.index, shuffle);
+        to_unit(owen_scramble(i.reverse_bits(), sx))
+    }
+
+    /// A point in `[0, 1)²`, stratified jointly in both coordinates: the next dimension.
+    #[inline]
+    pub fn next_2d(&mut self) -> Vec2 {
+        let (shuffle, sx, sy) = self.next_seeds();
+        let i = owen_scramble(self.index, shuffle);
+        Vec2::new(
+            to_unit(owen_scramble(i.reverse_bits(), sx)),
+            to_unit(owen_scramble(sobol_dim1(i), sy)),
+        )
+    }
+}
+
+/// A general-purpose PCG32 generator (O'Neill 2014, XSH-RR output on a 64-bit LCG) for long streams:
+/// test inputs, procedural scenes. Pixel samples use [`Sampler`].
+#[derive(Clone, Debug)]
+pub struct Pcg32 {
     state: u64,
     inc: u64,
 }
 
-impl Sampler {
-    /// The generator for sample `sample_index` of pixel (`pixel_x`, `pixel_y`) of a render with `seed`.
-    pub fn new(seed: u64, pixel_x: u32, pixel_y: u32, sample_index: u32) -> Sampler {
-        let pixel = (u64::from(pixel_y) << 32) | u64::from(pixel_x);
-        let h = splitmix64(splitmix64(splitmix64(seed) ^ pixel) ^ u64::from(sample_index));
-        let stream = splitmix64(h ^ 0xD1B5_4A32_D192_ED03);
-        // pcg32_srandom_r(initstate = h, initseq = stream)
-        let mut sampler = Sampler {
+impl Pcg32 {
+    /// O'Neill's `pcg32_srandom_r(initstate, initseq)`.
+    pub fn new(initstate: u64, initseq: u64) -> Pcg32 {
+        let mut rng = Pcg32 {
             state: 0,
-            inc: (stream << 1) | 1,
+            inc: (initseq << 1) | 1,
         };
-        sampler.next_u32();
-        sampler.state = sampler.state.wrapping_add(h);
-        sampler.next_u32();
-        sampler
+        rng.next_u32();
+        rng.state = rng.state.wrapping_add(initstate);
+        rng.next_u32();
+        rng
     }
 
-    /// The next 32 uniformly distributed bits (PCG32 XSH-RR).
+    /// The next 32 uniformly distributed bits.
     #[inline]
     pub fn next_u32(&mut self) -> u32 {
         let old = self.state;
@@ -75,19 +172,10 @@ impl Sampler {
         xorshifted.rotate_right((old >> 59) as u32)
     }
 
-    /// A uniform number in `[0, 1)`: the top 24 bits times 2⁻²⁴, so at most [`ONE_MINUS_EPSILON`],
-    /// never 1.
+    /// A uniform number in `[0, 1)`.
     #[inline]
-    pub fn next_1d(&mut self) -> f32 {
-        (self.next_u32() >> 8) as f32 * (1.0 / 16_777_216.0)
-    }
-
-    /// A uniform point in `[0, 1)²` (x drawn first).
-    #[inline]
-    pub fn next_2d(&mut self) -> Vec2 {
-        let x = self.next_1d();
-        let y = self.next_1d();
-        Vec2::new(x, y)
+    pub fn next_f32(&mut self) -> f32 {
+        to_unit(self.next_u32())
     }
 }
 
@@ -388,13 +476,7 @@ mod tests {
     #[test]
     fn pcg32_matches_reference_sequence() {
         // pcg32_srandom_r(42, 54) from the PCG reference implementation's demo.
-        let mut rng = Sampler {
-            state: 0,
-            inc: (54 << 1) | 1,
-        };
-        rng.next_u32();
-        rng.state = rng.state.wrapping_add(42);
-        rng.next_u32();
+        let mut rng = Pcg32::new(42, 54);
         let got: Vec<u32> = (0..6).map(|_| rng.next_u32()).collect();
         assert_eq!(
             got,

@@ -423,19 +423,20 @@ impl Shape {
         }
     }
 
-    /// A point uniformly distributed by world area. Meshes: `u.x` picks the triangle by the area CDF,
-    /// `(u.y, u.z)` the point in it; cuboids: `u.x` the face; spheres and disks use `(u.x, u.y)`.
+    /// A point uniformly distributed by world area. `(u.x, u.y)` places the point (so a stratified 2-D
+    /// sample stays stratified); meshes use `u.z` to pick the triangle by the area CDF, cuboids the face.
     pub fn sample_area(&self, u: Vec3) -> AreaSample {
         let u = u.clamp(Vec3::ZERO, Vec3::splat(1.0 - f32::EPSILON / 2.0));
         let (p, n) = match &self.kind {
             Kind::Mesh(m) => {
                 let i = m
                     .area_cdf
-                    .partition_point(|&c| c <= u.x)
+                    .partition_point(|&c| c <= u.z)
                     .min(m.indices.len() - 1);
                 let [p0, p1, p2] = m.indices[i].map(|v| m.positions[v as usize]);
-                let su = u.y.sqrt();
-                let (b1, b2) = (u.z * su, 1.0 - su);
+                // u.z picks the triangle, (u.x, u.y) the point in it.
+                let su = u.x.sqrt();
+                let (b1, b2) = (u.y * su, 1.0 - su);
                 let b0 = 1.0 - b1 - b2;
                 let p = b0 * p0 + b1 * p1 + b2 * p2;
                 let mut n = (p1 - p0).cross(p2 - p0).normalize();
@@ -464,7 +465,7 @@ impl Shape {
     #[inline]
     pub fn intersect_analytic(&self, ray: &Ray, t_max: f32) -> Option<f32> {
         match &self.kind {
-            Kind::Analytic(a) => a.intersect(ray, t_max).map(|h| h.t as f32),
+            Kind::Analytic(a) => a.intersect_t(ray, t_max).map(|t| t as f32),
             Kind::Mesh(_) => None,
         }
     }
@@ -567,8 +568,26 @@ struct ObjectHit {
 }
 
 impl Analytic {
+    /// The full object-space hit (point, normal, uv): for the closest hit only.
     #[inline]
     fn intersect(&self, ray: &Ray, t_max: f32) -> Option<ObjectHit> {
+        self.intersect_impl::<true>(ray, t_max)
+    }
+
+    /// Only the distance: what BVH traversal needs for every candidate (no atan2/acos, no normal).
+    #[inline]
+    fn intersect_t(&self, ray: &Ray, t_max: f32) -> Option<f64> {
+        self.intersect_impl::<false>(ray, t_max).map(|h| h.t)
+    }
+
+    #[inline]
+    fn intersect_impl<const FULL: bool>(&self, ray: &Ray, t_max: f32) -> Option<ObjectHit> {
+        let t_only = |t: f64| ObjectHit {
+            t,
+            p_obj: DVec3::ZERO,
+            n_obj: DVec3::ZERO,
+            uv: Vec2::ZERO,
+        };
         let o = self.to_object.transform_point3(ray.o.as_dvec3());
         let d = self.to_object.transform_vector3(ray.d.as_dvec3());
         // The sign test is exact in f64; the range test uses the f32 distance that is reported.
@@ -597,6 +616,9 @@ impl Analytic {
                 } else {
                     return None;
                 };
+                if !FULL {
+                    return Some(t_only(t));
+                }
                 let p = o + t * d;
                 let len = p.length();
                 if len == 0.0 {
@@ -627,6 +649,14 @@ impl Analytic {
                     return None;
                 }
                 let p = DVec3::new(o.x + t * d.x, o.y + t * d.y, 0.0);
+                if !FULL {
+                    let inside = if self.kind == AnalyticKind::Rectangle {
+                        p.x.abs() <= 1.0 && p.y.abs() <= 1.0
+                    } else {
+                        p.x * p.x + p.y * p.y <= 1.0
+                    };
+                    return inside.then(|| t_only(t));
+                }
                 let uv = if self.kind == AnalyticKind::Rectangle {
                     if p.x.abs() > 1.0 || p.y.abs() > 1.0 {
                         return None;
@@ -687,6 +717,9 @@ impl Analytic {
                 } else {
                     return None;
                 };
+                if !FULL {
+                    return Some(t_only(t));
+                }
                 let mut p = (o + t * d).clamp(DVec3::splat(-1.0), DVec3::splat(1.0));
                 p[axis] = sign;
                 let mut n = DVec3::ZERO;
@@ -742,13 +775,14 @@ impl Analytic {
                 (DVec3::new(r * phi.cos(), r * phi.sin(), 0.0), DVec3::Z)
             }
             AnalyticKind::Cuboid => {
-                let face = self.face_cdf.partition_point(|&c| c <= u.x).min(5);
+                // u.z picks the face, (u.x, u.y) the point: a stratified 2-D sample stays stratified.
+                let face = self.face_cdf.partition_point(|&c| c <= u.z).min(5);
                 let axis = face / 2;
                 let sign = if face % 2 == 0 { -1.0 } else { 1.0 };
                 let mut p = DVec3::ZERO;
                 p[axis] = sign;
-                p[(axis + 1) % 3] = 2.0 * u.y - 1.0;
-                p[(axis + 2) % 3] = 2.0 * u.z - 1.0;
+                p[(axis + 1) % 3] = 2.0 * u.x - 1.0;
+                p[(axis + 2) % 3] = 2.0 * u.y - 1.0;
                 let mut n = DVec3::ZERO;
                 n[axis] = sign;
                 (p, n)

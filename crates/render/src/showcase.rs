@@ -75,11 +75,11 @@ pub fn showcase_with(width: u32, height: u32) -> Result<Scene, RenderError> {
 
     // A large ceiling light keeps the caustics clean at a modest sample count.
     let light = Shape::rectangle(Affine3A::from_scale_rotation_translation(
-        Vec3::new(0.5, 0.5, 1.0),
+        Vec3::new(0.9, 0.9, 1.0),
         Quat::from_rotation_x(FRAC_PI_2),
-        Vec3::new(0.0, 1.995, -0.05),
+        Vec3::new(0.0, 1.995, 0.0),
     ))?;
-    b.emitter(light, black, Color::new(9.0, 8.2, 7.0))?;
+    b.emitter(light, black, Color::new(3.0, 2.75, 2.35))?;
 
     b.shape(Shape::sphere(Vec3::new(-0.45, 0.36, 0.1), 0.36)?, glass)?;
     b.shape(Shape::sphere(Vec3::new(0.55, 0.3, -0.4), 0.3)?, gold)?;

@@ -96,7 +96,7 @@ pub(super) fn radiance(
         if !material.is_delta() && !lights.is_empty() {
             let pick = ((sampler.next_1d() * lights.len() as f32) as usize).min(lights.len() - 1);
             let light = &lights[pick];
-            let u = Vec3::new(sampler.next_1d(), sampler.next_1d(), sampler.next_1d());
+            let u = sampler.next_2d().extend(sampler.next_1d());
             if let Some(ls) = light.sample(hit.p, u, shapes) {
                 let f = material.eval(d, ls.wi, &hit);
                 if f.max_element() > 0.0 && ls.pdf > 0.0 {

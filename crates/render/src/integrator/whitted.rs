@@ -88,7 +88,7 @@ fn direct(
         if light.is_environment() {
             continue; // classic Whitted: no light from the sky on diffuse surfaces
         }
-        let u = Vec3::new(sampler.next_1d(), sampler.next_1d(), sampler.next_1d());
+        let u = sampler.next_2d().extend(sampler.next_1d());
         let Some(ls) = light.sample(hit.p, u, scene.geometry().shapes()) else {
             continue;
         };
