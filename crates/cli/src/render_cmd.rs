@@ -35,7 +35,7 @@ pub struct RenderArgs {
     #[arg(long, value_enum)]
     pub integrator: Option<IntegratorName>,
     /// Samples per pixel (default: the scene's).
-    #[arg(long)]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(snell_render::driver::MAX_SPP)))]
     pub spp: Option<u32>,
     /// Maximum path depth (Mitsuba's convention: −1 unbounded, 1 emitters seen directly only).
     #[arg(long, allow_hyphen_values = true)]
@@ -55,8 +55,8 @@ pub struct RenderArgs {
     #[arg(long, value_parser = parse_samples)]
     pub samples: Option<Range<u32>>,
     /// Worker threads (default: all cores).
-    #[arg(long)]
-    pub threads: Option<usize>,
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
     /// Exposure in stops for PNG output (the pixel values are multiplied by 2^exposure).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub exposure: f32,
@@ -186,17 +186,12 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         seed: args.seed.unwrap_or(scene.settings.seed),
         crop: args.crop,
         samples: args.samples.clone(),
-        threads: args.threads,
+        threads: args.threads.map(usize::from),
         progress: true,
         ..scene.settings.clone()
     };
     if let Some(spp) = args.spp {
         settings.spp = spp;
-    }
-    if let Some(t) = args.threads
-        && t == 0
-    {
-        bail!(BadInput("--threads: 0; expected at least 1 thread".into()));
     }
     let (film, stats) = scene.render(&settings).map_err(bad_input)?;
     write_film(&film, &output, args.exposure)?;

@@ -40,7 +40,7 @@ pub const GOLD_K: Color = Color::new(3.983_16, 2.385_721, 1.603_215);
 /// The showcase at another resolution.
 pub fn showcase_with(width: u32, height: u32) -> Result<Scene, RenderError> {
     let mut b = SceneBuilder::new("snell");
-    let white = b.material(Material::Diffuse(Diffuse::new(Color::splat(0.73))))?;
+    let white = b.material(Material::Diffuse(Diffuse::new(Color::splat(0.55))))?;
     let red = b.material(Material::Diffuse(Diffuse::new(Color::new(
         0.63, 0.065, 0.05,
     ))))?;
@@ -79,7 +79,7 @@ pub fn showcase_with(width: u32, height: u32) -> Result<Scene, RenderError> {
         Quat::from_rotation_x(FRAC_PI_2),
         Vec3::new(0.0, 1.995, 0.0),
     ))?;
-    b.emitter(light, black, Color::new(3.0, 2.75, 2.35))?;
+    b.emitter(light, black, Color::new(3.6, 3.3, 2.8))?;
 
     b.shape(Shape::sphere(Vec3::new(-0.45, 0.36, 0.1), 0.36)?, glass)?;
     b.shape(Shape::sphere(Vec3::new(0.55, 0.3, -0.4), 0.3)?, gold)?;
@@ -105,7 +105,7 @@ pub fn showcase_with(width: u32, height: u32) -> Result<Scene, RenderError> {
         height,
     )?);
     b.integrator(Integrator::Path {
-        max_depth: 12,
+        max_depth: 6,
         rr_depth: 5,
         hide_emitters: false,
     });

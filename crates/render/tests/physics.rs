@@ -396,3 +396,49 @@ fn roulette_is_not_skewed_by_radiance_scaling() {
         var.sqrt()
     );
 }
+
+/// A Lambertian floor (ρ = 0.5) under a one-sided disk emitter of radiance L, radius R at height h: at the
+/// point below the centre the irradiance is π L R²/(h² + R²), so the floor reads ρ L R²/(h² + R²). This
+/// checks next-event estimation, BSDF sampling and their MIS weights together (max_depth 2: direct light
+/// only), and Whitted's area-light sampling.
+#[test]
+fn area_light_direct_illumination_matches_closed_form() {
+    let (rho, l, r, h) = (0.5f32, 2.0f32, 1.0f32, 2.0f32);
+    let expected = rho * l * r * r / (h * h + r * r);
+    for integrator in [
+        Integrator::Path {
+            max_depth: 2,
+            rr_depth: 5,
+            hide_emitters: false,
+        },
+        Integrator::whitted(),
+    ] {
+        let mut b = SceneBuilder::new("disk light");
+        let white = b.material(Material::Diffuse(Diffuse::new(Color::splat(rho)))).unwrap();
+        let black = b.material(Material::Diffuse(Diffuse::new(Color::ZERO))).unwrap();
+        b.shape(rect(Vec3::ZERO, Vec3::Y, 10.0), white).unwrap();
+        let disk = Shape::disk(Affine3A::from_scale_rotation_translation(
+            Vec3::new(r, r, 1.0),
+            Quat::from_rotation_arc(Vec3::Z, -Vec3::Y),
+            Vec3::new(0.0, h, 0.0),
+        ))
+        .unwrap();
+        b.emitter(disk, black, Color::splat(l)).unwrap();
+        b.camera(camera(
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::ZERO,
+            Vec3::Z,
+            0.5,
+            8,
+        ));
+        b.integrator(integrator);
+        let m = mean(&render(&b.build().unwrap(), 256));
+        for c in m.to_array() {
+            assert!(
+                (c / expected - 1.0).abs() < 0.01,
+                "{}: floor reads {c}, expected {expected} ± 1%",
+                integrator.name()
+            );
+        }
+    }
+}
