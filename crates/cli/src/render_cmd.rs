@@ -193,6 +193,9 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     if let Some(spp) = args.spp {
         settings.spp = spp;
     }
+    for w in &scene.warnings {
+        eprintln!("warning: {w}");
+    }
     let (film, stats) = scene.render(&settings).map_err(bad_input)?;
     write_film(&film, &output, args.exposure)?;
     println!(

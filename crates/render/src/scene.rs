@@ -30,6 +30,8 @@ pub struct Scene {
     pub integrator: Integrator,
     /// Default render settings (spp, seed, filter) that a caller may override.
     pub settings: RenderSettings,
+    /// Things worth telling the user that did not stop the build (e.g. skipped degenerate triangles).
+    pub warnings: Vec<String>,
 }
 
 /// Builds a [`Scene`], validating every part.
@@ -180,8 +182,21 @@ impl SceneBuilder {
             .filter(|(_, l)| l.is_environment())
             .map(|(i, _)| i as u32)
             .collect();
+        let warnings = self
+            .shapes
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.degenerate_triangles() > 0)
+            .map(|(i, s)| {
+                format!(
+                    "shape {i}: skipped {} degenerate (zero-area) triangles",
+                    s.degenerate_triangles()
+                )
+            })
+            .collect();
         Ok(Scene {
             name: self.name,
+            warnings,
             geometry: Geometry::new(self.shapes)?,
             materials: self.materials,
             shape_material: self.shape_material,

@@ -414,8 +414,12 @@ fn area_light_direct_illumination_matches_closed_form() {
         Integrator::whitted(),
     ] {
         let mut b = SceneBuilder::new("disk light");
-        let white = b.material(Material::Diffuse(Diffuse::new(Color::splat(rho)))).unwrap();
-        let black = b.material(Material::Diffuse(Diffuse::new(Color::ZERO))).unwrap();
+        let white = b
+            .material(Material::Diffuse(Diffuse::new(Color::splat(rho))))
+            .unwrap();
+        let black = b
+            .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
+            .unwrap();
         b.shape(rect(Vec3::ZERO, Vec3::Y, 10.0), white).unwrap();
         let disk = Shape::disk(Affine3A::from_scale_rotation_translation(
             Vec3::new(r, r, 1.0),
@@ -440,5 +444,92 @@ fn area_light_direct_illumination_matches_closed_form() {
                 integrator.name()
             );
         }
+    }
+}
+
+/// A thin pane (Mitsuba's `thindielectric`) at normal incidence sums the same interreflections as a
+/// thick slab in closed form: it transmits (1 − R0)/(1 + R0) too.
+#[test]
+fn thin_pane_transmits_like_a_slab() {
+    use snell_render::material::ThinDielectric;
+    let r = r0(1.5f32, 1.0);
+    let expected = (1.0 - r) / (1.0 + r);
+    for integrator in [PATH_DEEP, Integrator::whitted()] {
+        let mut b = SceneBuilder::new("pane");
+        let pane = b
+            .material(Material::ThinDielectric(ThinDielectric::new(1.5, 1.0)))
+            .unwrap();
+        let black = b
+            .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
+            .unwrap();
+        b.shape(rect(Vec3::ZERO, Vec3::Z, 20.0), pane).unwrap();
+        b.emitter(
+            rect(Vec3::new(0.0, 0.0, -3.0), Vec3::Z, 50.0),
+            black,
+            Color::ONE,
+        )
+        .unwrap();
+        b.camera(camera(
+            Vec3::new(0.0, 0.0, 5.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            1.0,
+            16,
+        ));
+        b.integrator(integrator);
+        let m = mean(&render(&b.build().unwrap(), 256));
+        for c in m.to_array() {
+            assert!(
+                (c / expected - 1.0).abs() < 0.005,
+                "{}: pane transmits {c}, expected {expected}",
+                integrator.name()
+            );
+        }
+    }
+}
+
+/// An environment map bright (2) above the horizon and black below lights a Lambertian floor (ρ = 0.5)
+/// with irradiance 2π, so the floor reads ρ · 2 = 1. The map's importance sampling (all its mass in the
+/// upper half), its pdf and the MIS weights must agree for this to hold.
+#[test]
+fn environment_map_lights_a_floor_like_its_closed_form() {
+    use snell_render::image_io::Image;
+    use snell_render::light::EnvMap;
+    use std::sync::Arc;
+    let (w, h) = (32u32, 16u32);
+    let mut img = Image::new(w, h);
+    for y in 0..h / 2 {
+        for x in 0..w {
+            // Some azimuthal variation, so importance sampling is not uniform within the sky either.
+            img.pixels[(y * w + x) as usize] = Color::splat(if x % 4 == 0 { 5.0 } else { 1.0 });
+        }
+    }
+    let sky_mean = (5.0 + 3.0 * 1.0) / 4.0;
+    let map = EnvMap::new(Arc::new(img), Affine3A::IDENTITY, 1.0).unwrap();
+    let mut b = SceneBuilder::new("sky");
+    let white = b
+        .material(Material::Diffuse(Diffuse::new(Color::splat(0.5))))
+        .unwrap();
+    b.shape(rect(Vec3::ZERO, Vec3::Y, 10.0), white).unwrap();
+    b.light(Light::EnvMap(map)).unwrap();
+    b.camera(camera(
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::ZERO,
+        Vec3::Z,
+        10.0,
+        8,
+    ));
+    b.integrator(Integrator::Path {
+        max_depth: 2,
+        rr_depth: 5,
+        hide_emitters: false,
+    });
+    let expected = 0.5 * sky_mean;
+    let m = mean(&render(&b.build().unwrap(), 256));
+    for c in m.to_array() {
+        assert!(
+            (c / expected - 1.0).abs() < 0.01,
+            "floor under the sky reads {c}, expected {expected}"
+        );
     }
 }
