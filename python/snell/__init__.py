@@ -1,0 +1,40 @@
+"""snell: the optics of de Greve's "Reflections and Refractions in Ray Tracing" over numpy arrays, and
+the snell ray tracer rendering to numpy arrays, locally or across a Ray cluster.
+
+- :mod:`snell.optics`: reflect (13), refract (22) with TIR (24), Fresnel (27a, 27b, 29a, 29b), Schlick
+  (30, 31), Schlick2 (32), critical (26) and Brewster's angles, conductor Fresnel; broadcasting,
+  float32/float64, GIL released, multithreaded, bit-identical to the Rust crate.
+- :func:`load_scene`, :func:`render`, :func:`write_image`: scenes (Mitsuba 3 XML) to float32 arrays.
+- :mod:`snell.plot`: the paper's figures with matplotlib (``pip install snell[plot]``).
+- :mod:`snell.distributed`: one frame or an animation across a Ray cluster, merged exactly.
+"""
+
+from __future__ import annotations
+
+from . import optics
+from ._native import Scene, SceneError, SnellError, __version__
+from ._render import SceneWarning, load_scene, render, showcase, write_image
+
+__all__ = [
+    "Scene",
+    "SceneError",
+    "SceneWarning",
+    "SnellError",
+    "__version__",
+    "distributed",
+    "load_scene",
+    "optics",
+    "plot",
+    "render",
+    "showcase",
+    "write_image",
+]
+
+
+def __getattr__(name: str):
+    # `snell.plot` and `snell.distributed` import matplotlib / ray only when first used.
+    if name in ("plot", "distributed"):
+        import importlib
+
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'snell' has no attribute {name!r}")

@@ -1,0 +1,443 @@
+"""Rendering one frame, or the frames of an animation, across a Ray cluster.
+
+A frame is cut into crop windows (``tiles``) × sample ranges (``sample_batches``); each piece is a Ray
+task that calls the native renderer and returns its *partial film*: the fixed-point per-pixel sums and
+counts, as bytes. The driver merges the partial films with the renderer's exact ``Film::merge``.
+Because every pixel sample is seeded by (seed, pixel, sample index) and the film sums in fixed point,
+the merged image is bit-identical to :func:`snell.render` of the same scene, spp and seed, for any
+split, any number of machines and any order in which tasks finish, retried tasks included.
+
+The scene file and every file it references (meshes, textures, included XML) are read by the driver
+into a :class:`SceneBundle`, put once into Ray's object store, and written by each worker process into a
+private temporary directory before loading: workers need no shared file system.
+
+``address=None`` joins the Ray instance this process is already connected to, else a running cluster
+found the usual Ray way (``RAY_ADDRESS``, or one started with ``ray start`` on this machine), else
+starts a local one. ``address="auto"`` requires a running cluster; ``"ray://host:10001"`` or
+``"host:6379"`` name one. See ``docs/distributed.md``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import socket
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+from collections import OrderedDict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Iterable, Mapping, Sequence
+
+
+from . import _native
+from ._render import _defines
+
+__all__ = [
+    "ClusterUnavailable",
+    "SceneBundle",
+    "render",
+    "render_frames",
+    "split_frame",
+]
+
+
+class ClusterUnavailable(ConnectionError):
+    """The Ray cluster could not be reached (or started)."""
+
+
+# --------------------------------------------------------------------------------------------------
+# The scene and its assets as bytes.
+
+_PARAM = re.compile(r"\$([A-Za-z_][A-Za-z0-9_]*)")
+
+
+def _substitute(text: str, params: Mapping[str, str]) -> str:
+    return _PARAM.sub(lambda m: params.get(m.group(1), m.group(0)), text)
+
+
+def _referenced_files(xml_path: Path, defines: Mapping[str, str], seen: set[Path]) -> None:
+    """Adds to ``seen`` the scene file and, recursively, every file its attribute values name (after
+    ``$name`` substitution) that exists relative to the directory of the file naming it: meshes,
+    textures, ``<include>``d files."""
+    xml_path = xml_path.resolve()
+    if xml_path in seen:
+        return
+    seen.add(xml_path)
+    try:
+        root = ET.parse(xml_path).getroot()
+    except (ET.ParseError, OSError):
+        return  # the loader reports it, with file:line:column, when the scene is loaded
+    params = {
+        e.get("name"): e.get("value", "")
+        for e in root.iter("default")
+        if e.get("name") is not None
+    }
+    params.update(defines)
+    base = xml_path.parent
+    for e in root.iter():
+        for key, value in e.attrib.items():
+            if key in ("name", "type", "id", "version") or not value or "\n" in value:
+                continue
+            value = _substitute(value, params).strip()
+            if len(value) > 4096:
+                continue
+            candidate = Path(value) if os.path.isabs(value) else base / value
+            try:
+                is_file = candidate.is_file()
+            except OSError:
+                is_file = False
+            if not is_file:
+                continue
+            if candidate.suffix.lower() == ".xml" or e.tag == "include":
+                _referenced_files(candidate, defines, seen)
+            else:
+                seen.add(candidate.resolve())
+
+
+@dataclass(frozen=True)
+class SceneBundle:
+    """A scene file and the files it references, as bytes, with their layout relative to a common root.
+
+    Build it with :meth:`SceneBundle.read`; workers call :meth:`materialise`. The bundle is what reaches
+    the workers, so once read, the scene folder may be moved or deleted.
+    """
+
+    scene: str
+    """The scene file's path relative to the bundle root."""
+    files: Mapping[str, bytes] = field(repr=False)
+    """Relative path (``/``-separated) → content, the scene file included."""
+    digest: str = ""
+    """SHA-256 over the paths and contents: the cache key of the loaded scene on workers."""
+
+    @classmethod
+    def read(
+        cls,
+        scene_path: str | os.PathLike,
+        defaults: Mapping[str, Any] | Sequence[Mapping[str, Any]] = (),
+        extra_files: Iterable[str | os.PathLike] = (),
+    ) -> "SceneBundle":
+        """Reads ``scene_path`` and every file it references (for each mapping of ``defaults``, which
+        may change file names through ``$name``), plus ``extra_files``."""
+        scene_path = Path(scene_path)
+        if not scene_path.is_file():
+            raise FileNotFoundError(f"{scene_path}: no such scene file")
+        sets = [defaults] if isinstance(defaults, Mapping) else list(defaults) or [{}]
+        seen: set[Path] = set()
+        for d in sets:
+            _referenced_files(scene_path, _defines(d), seen)
+        seen.update(Path(p).resolve() for p in extra_files)
+        scene = scene_path.resolve()
+        root = Path(os.path.commonpath([str(p.parent) for p in seen]))
+        files = {}
+        h = hashlib.sha256()
+        for p in sorted(seen):
+            rel = p.relative_to(root).as_posix()
+            files[rel] = p.read_bytes()
+            h.update(rel.encode() + b"\0" + hashlib.sha256(files[rel]).digest())
+        return cls(scene=scene.relative_to(root).as_posix(), files=files, digest=h.hexdigest())
+
+    @property
+    def nbytes(self) -> int:
+        """Total size of the files."""
+        return sum(len(b) for b in self.files.values())
+
+    def materialise(self, directory: str | os.PathLike) -> Path:
+        """Writes the files under ``directory`` and returns the scene file's path there."""
+        directory = Path(directory)
+        for rel, data in self.files.items():
+            target = directory / rel
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.write_bytes(data)
+        return directory / self.scene
+
+
+# Per process (driver or Ray worker): materialised bundles and loaded scenes, most recent last.
+_DIRS: "OrderedDict[str, tempfile.TemporaryDirectory]" = OrderedDict()
+_SCENES: "OrderedDict[tuple, Any]" = OrderedDict()
+_CACHE_SIZE = 4
+
+
+def _scene_from_bundle(bundle: SceneBundle, defines: Mapping[str, str]):
+    key = (bundle.digest, tuple(sorted(defines.items())))
+    if key in _SCENES:
+        _SCENES.move_to_end(key)
+        return _SCENES[key]
+    if bundle.digest not in _DIRS:
+        tmp = tempfile.TemporaryDirectory(prefix="snell-scene-")
+        bundle.materialise(tmp.name)
+        _DIRS[bundle.digest] = tmp
+        while len(_DIRS) > _CACHE_SIZE:
+            _DIRS.popitem(last=False)[1].cleanup()
+    _DIRS.move_to_end(bundle.digest)
+    path = Path(_DIRS[bundle.digest].name) / bundle.scene
+    scene, _warnings = _native.load_scene_file(str(path), dict(defines))
+    _SCENES[key] = scene
+    while len(_SCENES) > _CACHE_SIZE:
+        _SCENES.popitem(last=False)
+    return scene
+
+
+def _render_piece(bundle, defines, job, before_task):
+    """The body of one Ray task: load (cached per worker) and render one crop × sample range."""
+    if before_task is not None:
+        before_task(job["index"])
+    scene = _scene_from_bundle(bundle, defines)
+    return _native.render_partial(
+        scene,
+        spp=job["spp"],
+        seed=job["seed"],
+        integrator=job["integrator"],
+        max_depth=job["max_depth"],
+        threads=job["threads"],
+        crop=job["crop"],
+        samples=job["samples"],
+    )
+
+
+# --------------------------------------------------------------------------------------------------
+# Ray.
+
+_REMOTE = None
+
+
+def _ray():
+    try:
+        import ray
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError("snell.distributed needs Ray: pip install 'snell[distributed]'") from e
+    return ray
+
+
+def _remote():
+    global _REMOTE
+    if _REMOTE is None:
+        _REMOTE = _ray().remote(_render_piece)
+    return _REMOTE
+
+
+def _check_reachable(address: str, timeout: float) -> None:
+    """Fails fast (``ray.init`` retries for minutes) when ``host:port`` or ``ray://host:port`` does not
+    accept a TCP connection."""
+    target = address[len("ray://"):] if address.startswith("ray://") else address
+    host, sep, port = target.rpartition(":")
+    if not sep or not port.isdigit():
+        return  # "auto", "local" or a form Ray interprets itself
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=timeout).close()
+    except OSError as e:
+        raise ClusterUnavailable(
+            f"cannot reach the Ray cluster at {address!r}: {e}. Is `ray start --head` running there, "
+            "and is the port open? See docs/distributed.md"
+        ) from e
+
+
+def _connect(address: str | None, ray_init: Mapping[str, Any] | None, timeout: float = 10.0) -> None:
+    ray = _ray()
+    if ray.is_initialized():
+        return
+    if address is not None:
+        _check_reachable(address, timeout)
+    kwargs = {"log_to_driver": False}
+    kwargs.update(ray_init or {})
+    try:
+        ray.init(address=address, **kwargs)
+    except Exception as e:
+        where = "a local Ray instance" if address is None else f"the Ray cluster at {address!r}"
+        raise ClusterUnavailable(
+            f"cannot reach {where}: {type(e).__name__}: {e}. Start a cluster with `ray start --head` "
+            "(and `ray start --address=HEAD:6379` on the other machines), then pass address='auto' "
+            "or the head's address; see docs/distributed.md"
+        ) from e
+
+
+def split_frame(width: int, height: int, spp: int, tiles=(4, 4), sample_batches: int = 4):
+    """The pieces of a frame: a list of ``(crop, samples)``, ``crop`` a half-open ``(x0, y0, x1, y1)``
+    from a ``tiles = (columns, rows)`` grid and ``samples`` a half-open ``(start, stop)`` from
+    ``sample_batches`` near-equal ranges of ``0..spp`` (each count clamped to what fits)."""
+
+    def split(n: int, k: int):
+        k = max(1, min(int(k), n))
+        return [(n * i // k, n * (i + 1) // k) for i in range(k)]
+
+    cols, rows = tiles
+    return [
+        ((x0, y0, x1, y1), s)
+        for (y0, y1) in split(height, rows)
+        for (x0, x1) in split(width, cols)
+        for s in split(spp, sample_batches)
+    ]
+
+
+def _progress_printer(enabled):
+    if callable(enabled):
+        return enabled
+    if not enabled:
+        return lambda done, total: None
+    tty = sys.stderr.isatty()
+    state = {"last": -1}
+
+    def report(done: int, total: int) -> None:
+        if tty:
+            end = "\n" if done == total else ""
+            print(f"\rsnell.distributed: {done}/{total} tasks done", end=end, file=sys.stderr, flush=True)
+        else:
+            tenth = done * 10 // total
+            if tenth != state["last"]:
+                state["last"] = tenth
+                print(f"snell.distributed: {done}/{total} tasks done", file=sys.stderr, flush=True)
+
+    return report
+
+
+def _run_frames(
+    bundle: SceneBundle,
+    frames: Sequence[Mapping[str, str]],
+    spp: int | None,
+    seed: int,
+    integrator: str | None,
+    max_depth: int | None,
+    tiles,
+    sample_batches: int,
+    address: str | None,
+    progress,
+    max_retries: int,
+    cpus_per_task: float,
+    threads_per_task: int | None,
+    ray_init: Mapping[str, Any] | None,
+    before_task: Callable[[int], None] | None,
+) -> list[bytes]:
+    """Renders each frame (a mapping of defines) of the bundle's scene; returns the merged films."""
+    ray = _ray()
+    # Load every frame's scene on the driver from the bundle, as workers will: this validates the scene
+    # and that the bundle holds every file before any task is sent, and gives resolution and spp.
+    jobs, owners = [], []
+    for f, defines in enumerate(frames):
+        scene = _scene_from_bundle(bundle, defines)
+        frame_spp = scene.spp if spp is None else int(spp)
+        for crop, samples in split_frame(scene.width, scene.height, frame_spp, tiles, sample_batches):
+            jobs.append(
+                dict(index=len(jobs), spp=frame_spp, seed=int(seed), integrator=integrator,
+                     max_depth=max_depth, threads=threads_per_task, crop=crop, samples=samples)
+            )
+            owners.append(f)
+    _connect(address, ray_init)
+    bundle_ref = ray.put(bundle)
+    remote = _remote().options(num_cpus=cpus_per_task, max_retries=max_retries, retry_exceptions=False)
+    pending = {
+        remote.remote(bundle_ref, dict(frames[owners[j["index"]]]), j, before_task): j["index"]
+        for j in jobs
+    }
+    report = _progress_printer(progress)
+    results: list[bytes | None] = [None] * len(jobs)
+    done = 0
+    report(0, len(jobs))
+    try:
+        while pending:
+            ready, _ = ray.wait(list(pending), num_returns=1)
+            for ref in ready:
+                results[pending.pop(ref)] = ray.get(ref)
+                done += 1
+            report(done, len(jobs))
+    except BaseException:
+        for ref in pending:
+            ray.cancel(ref, force=True)
+        raise
+    merged = []
+    for f in range(len(frames)):
+        parts = [r for r, o in zip(results, owners) if o == f]
+        merged.append(_native.merge_partials(parts))
+    return merged
+
+
+def render(
+    scene_path: str | os.PathLike | SceneBundle,
+    spp: int | None = None,
+    seed: int = 0,
+    address: str | None = None,
+    tiles: tuple[int, int] = (4, 4),
+    sample_batches: int = 4,
+    *,
+    integrator: str | None = None,
+    max_depth: int | None = None,
+    defaults: Mapping[str, Any] | None = None,
+    progress: bool | Callable[[int, int], None] = True,
+    max_retries: int = 3,
+    cpus_per_task: float = 1,
+    threads_per_task: int | None = 1,
+    ray_init: Mapping[str, Any] | None = None,
+    partial: bool = False,
+    _before_task: Callable[[int], None] | None = None,
+):
+    """Renders one frame across a Ray cluster; returns float32 (height, width, 3), the same bits as
+    :func:`snell.render` of the same scene, ``spp`` (default: the scene's) and ``seed``.
+
+    ``scene_path``: a scene file (read with its assets into a :class:`SceneBundle`), or a bundle.
+    ``tiles = (columns, rows)`` × ``sample_batches`` pieces, one Ray task each, ``cpus_per_task`` CPUs
+    and ``threads_per_task`` render threads (None: all cores of the worker's machine). ``defaults``:
+    the scene's ``-D`` parameters. ``progress``: print ``done/total`` to stderr as tasks finish (or a
+    callable ``progress(done, total)``). Tasks lost to a dead worker or node are retried up to
+    ``max_retries`` times; the image is still identical. ``ray_init``: extra ``ray.init`` arguments when
+    this call connects. ``partial=True`` returns the merged partial film as bytes instead.
+    Raises :class:`ClusterUnavailable` when the cluster cannot be reached.
+    """
+    d = _defines(defaults or {})
+    bundle = scene_path if isinstance(scene_path, SceneBundle) else SceneBundle.read(scene_path, d)
+    (film,) = _run_frames(
+        bundle, [d], spp, seed, integrator, max_depth, tiles, sample_batches, address, progress,
+        max_retries, cpus_per_task, threads_per_task, ray_init, _before_task,
+    )
+    return film if partial else _native.partial_to_array(film)
+
+
+def render_frames(
+    scene_path: str | os.PathLike | SceneBundle,
+    frames: Sequence[Mapping[str, Any]],
+    spp: int | None = None,
+    seed: int = 0,
+    address: str | None = None,
+    tiles: tuple[int, int] = (2, 2),
+    sample_batches: int = 1,
+    *,
+    output: str | None = None,
+    exposure: float = 0.0,
+    integrator: str | None = None,
+    max_depth: int | None = None,
+    defaults: Mapping[str, Any] | None = None,
+    progress: bool | Callable[[int, int], None] = True,
+    max_retries: int = 3,
+    cpus_per_task: float = 1,
+    threads_per_task: int | None = 1,
+    ray_init: Mapping[str, Any] | None = None,
+    _before_task: Callable[[int], None] | None = None,
+):
+    """Renders the frames of an animation across a Ray cluster, all frames' tasks in flight at once.
+
+    ``frames``: one mapping of ``-D``-style scene parameters per frame (``[{"angle": 0}, {"angle": 5}]``),
+    applied over ``defaults``. Returns the images (float32 (height, width, 3)) in frame order, or with
+    ``output`` (a pattern such as ``"frame_{:04}.exr"``, formatted with the frame number) writes them
+    (``.exr``: a mergeable partial film with R, G, B; ``.png``: 8-bit sRGB) and returns the paths.
+    Each frame is bit-identical to :func:`snell.render` of that frame. Other arguments as :func:`render`.
+    """
+    base = _defines(defaults or {})
+    per_frame = [{**base, **_defines(f)} for f in frames]
+    if not per_frame:
+        return []
+    bundle = (
+        scene_path if isinstance(scene_path, SceneBundle) else SceneBundle.read(scene_path, per_frame)
+    )
+    films = _run_frames(
+        bundle, per_frame, spp, seed, integrator, max_depth, tiles, sample_batches, address, progress,
+        max_retries, cpus_per_task, threads_per_task, ray_init, _before_task,
+    )
+    if output is None:
+        return [_native.partial_to_array(f) for f in films]
+    paths = []
+    for number, film in enumerate(films):
+        path = Path(output.format(number))
+        path.parent.mkdir(parents=True, exist_ok=True)
+        _native.write_partial(str(path), film, exposure)
+        paths.append(path)
+    return paths

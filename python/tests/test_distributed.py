@@ -1,0 +1,130 @@
+"""snell.distributed on a local 2-CPU Ray cluster: bit-identical to a local render, with a worker
+killed mid-frame, without a shared file system, for animations; and a clear error without a cluster.
+
+Images are tiny and spp low: the point is exactness, not speed."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("ray")
+
+import snell  # noqa: E402
+import snell.distributed as sd  # noqa: E402
+
+
+def same_bits(a, b) -> bool:
+    a, b = np.asarray(a), np.asarray(b)
+    return a.shape == b.shape and a.dtype == b.dtype and np.array_equal(a.view(np.uint32), b.view(np.uint32))
+
+
+def test_split_frame_covers_every_pixel_and_sample_once():
+    pieces = sd.split_frame(21, 10, 7, tiles=(4, 3), sample_batches=3)
+    assert len(pieces) == 4 * 3 * 3
+    count = np.zeros((10, 21, 7), int)
+    for (x0, y0, x1, y1), (s0, s1) in pieces:
+        count[y0:y1, x0:x1, s0:s1] += 1
+    assert np.all(count == 1)
+    assert len(sd.split_frame(2, 2, 1, tiles=(8, 8), sample_batches=4)) == 4  # clamped
+
+
+def test_distributed_equals_local_bit_for_bit(ray_cluster, scene_path):
+    local = snell.render(snell.load_scene(scene_path), spp=5, seed=11)
+    seen = []
+    image = sd.render(scene_path, spp=5, seed=11, tiles=(3, 2), sample_batches=2,
+                      progress=lambda done, total: seen.append((done, total)))
+    assert same_bits(image, local)
+    assert seen[0] == (0, 12) and seen[-1] == (12, 12) and len(seen) == 13  # progress as tasks finish
+    # Another split, the scene's own spp, and a -D default.
+    local = snell.render(snell.load_scene(scene_path, ior=1.33), seed=2)
+    image = sd.render(scene_path, seed=2, tiles=(1, 5), sample_batches=4, defaults={"ior": 1.33}, progress=False)
+    assert same_bits(image, local)
+
+
+def test_a_killed_worker_is_retried_and_the_image_is_identical(ray_cluster, scene_path, tmp_path):
+    local = snell.render(snell.load_scene(scene_path), spp=4, seed=7)
+    sentinel = tmp_path / "crashed-once"
+    attempts = tmp_path / "attempts"
+
+    def crash_first_attempt(index: int) -> None:  # runs in the worker, before the task renders
+        if index != 1:
+            return
+        with open(attempts, "a") as f:
+            f.write(f"{os.getpid()}\n")
+        if not sentinel.exists():
+            sentinel.write_text("first attempt: worker exits abruptly\n")
+            os._exit(1)
+
+    image = sd.render(scene_path, spp=4, seed=7, tiles=(2, 2), sample_batches=2, progress=False,
+                      max_retries=2, _before_task=crash_first_attempt)
+    assert sentinel.exists()
+    pids = attempts.read_text().split()
+    assert len(pids) == 2 and pids[0] != pids[1]  # retried, in a new worker process
+    assert same_bits(image, local)
+
+
+def test_without_retries_a_killed_worker_is_an_error(ray_cluster, scene_path, tmp_path):
+    sentinel = tmp_path / "crashed"
+
+    def crash(index: int) -> None:
+        if index == 0 and not sentinel.exists():
+            sentinel.write_text("x")
+            os._exit(1)
+
+    with pytest.raises(Exception, match="(?i)worker|died|crash|exit"):
+        sd.render(scene_path, spp=2, tiles=(1, 1), sample_batches=1, progress=False, max_retries=0,
+                  _before_task=crash)
+
+
+def test_workers_need_no_shared_file_system(ray_cluster, scene_path, tmp_path):
+    local = snell.render(snell.load_scene(scene_path), spp=3, seed=5)
+    bundle = sd.SceneBundle.read(scene_path)
+    assert sorted(bundle.files) == ["meshes/floor.obj", "scene.xml", "textures/checker.png"]
+    # The driver has read the scene; the folder goes away before any task runs.
+    moved = tmp_path / "elsewhere"
+    shutil.move(str(scene_path.parent), moved)
+    assert not scene_path.exists()
+    image = sd.render(bundle, spp=3, seed=5, tiles=(2, 2), sample_batches=1, progress=False)
+    assert same_bits(image, local)
+
+
+def test_render_frames_in_order_and_to_files(ray_cluster, scene_path, tmp_path):
+    frames = [{"ior": 1.2}, {"ior": 1.5}, {"ior": 2.0}]
+    local = [snell.render(snell.load_scene(scene_path, **f), spp=3, seed=1) for f in frames]
+    images = sd.render_frames(scene_path, frames, spp=3, seed=1, progress=False)
+    assert len(images) == 3 and all(same_bits(a, b) for a, b in zip(images, local))
+    assert not same_bits(images[0], images[2])
+    paths = sd.render_frames(scene_path, frames[:2], spp=3, seed=1, progress=False,
+                             output=str(tmp_path / "out" / "frame_{:04}.exr"))
+    assert [p.name for p in paths] == ["frame_0000.exr", "frame_0001.exr"]
+    for path, expected in zip(paths, local):
+        film = snell._native.read_partial(str(path))
+        assert same_bits(snell._native.partial_to_array(film), expected)
+
+
+def test_scene_errors_surface_before_any_task(ray_cluster, tmp_path):
+    bad = tmp_path / "bad.xml"
+    bad.write_text('<scene version="3.0.0">\n  <shape type="cube"><bsdf type="nope"/></shape>\n</scene>\n')
+    with pytest.raises(snell.SceneError, match=r"bad\.xml:2:"):
+        sd.render(bad, spp=1, progress=False)
+
+
+def test_an_unreachable_cluster_is_a_clear_error(scene_path):
+    # In a fresh process: this one is connected to the test cluster.
+    code = (
+        "import snell.distributed as sd, sys\n"
+        "try:\n"
+        f"    sd.render({str(scene_path)!r}, spp=1, address='127.0.0.1:9', progress=False)\n"
+        "except sd.ClusterUnavailable as e:\n"
+        "    print('ClusterUnavailable:', e); sys.exit(3)\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 3, r.stderr
+    assert "cannot reach the Ray cluster at '127.0.0.1:9'" in r.stdout and "ray start --head" in r.stdout
