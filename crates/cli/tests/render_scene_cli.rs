@@ -1,0 +1,72 @@
+//! `snell render SCENE.xml`: scene files load, `-D`, `--spp` and `--integrator` override them, and a bad
+//! scene is one `error: file:line:column: ...` line with exit code 2.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn snell() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_snell"))
+}
+
+fn scenes() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("snell-cli-scene-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+#[test]
+fn renders_a_scene_file_with_overrides() {
+    let out = tmp("glass.exr");
+    let o = snell()
+        .args(["render"])
+        .arg(scenes().join("glass_sphere.xml"))
+        .args([
+            "-D",
+            "res=24",
+            "--spp",
+            "3",
+            "--integrator",
+            "whitted",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.contains("(24x24, 3 spp, whitted)"), "{stdout}");
+    assert!(out.exists());
+}
+
+#[test]
+fn a_bad_scene_exits_2_with_its_location() {
+    let f = tmp("bad.xml");
+    std::fs::write(
+        &f,
+        "<scene version=\"3.0.0\">\n  <shape type=\"sphere\"><float name=\"radius\" value=\"1.5x\"/></shape>\n</scene>\n",
+    )
+    .unwrap();
+    let o = snell().arg("render").arg(&f).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.starts_with("error: "), "{err}");
+    assert!(
+        err.contains("bad.xml:2:52: ") && err.contains("'1.5x'"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+    // A missing scene file, and a malformed -D.
+    let o = snell().args(["render", "/no/such.xml"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let o = snell()
+        .arg("render")
+        .arg(scenes().join("gem.xml"))
+        .args(["-D", "nonsense"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}

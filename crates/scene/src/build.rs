@@ -1,0 +1,1169 @@
+//! From the element tree to a [`Scene`]: one function per plugin kind.
+
+use crate::error::{Location, SceneError, Warning, suggest};
+use crate::params::{Params, bad, color_of};
+use crate::xml::Elem;
+use glam::{Affine2, Affine3A, Vec2, Vec3};
+use snell_optics::FresnelModel;
+use snell_render::Color;
+use snell_render::camera::{Camera, FovAxis, MAX_RESOLUTION};
+use snell_render::driver::{MAX_SPP, RenderSettings};
+use snell_render::filter::Filter;
+use snell_render::image_io::{Image, read_exr_rgb, read_image_rgb};
+use snell_render::integrator::Integrator;
+use snell_render::light::{EnvMap, Light};
+use snell_render::material::{Conductor, Dielectric, Diffuse, Material, ThinDielectric};
+use snell_render::mesh::TriangleMesh;
+use snell_render::scene::{Scene, SceneBuilder};
+use snell_render::shape::Shape;
+use snell_render::texture::Texture;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Plugins snell supports, per element kind.
+const SHAPES: &[&str] = &["sphere", "rectangle", "disk", "cube", "obj", "ply"];
+const BSDFS: &[&str] = &[
+    "diffuse",
+    "dielectric",
+    "thindielectric",
+    "conductor",
+    "twosided",
+];
+const EMITTERS: &[&str] = &["area", "constant", "point", "directional", "envmap"];
+const SENSORS: &[&str] = &["perspective", "thinlens"];
+const FILMS: &[&str] = &["hdrfilm"];
+const RFILTERS: &[&str] = &["box", "tent", "gaussian"];
+const SAMPLERS: &[&str] = &["independent", "stratified", "multijitter"];
+const INTEGRATORS: &[&str] = &["path", "direct", "whitted"];
+const TEXTURES: &[&str] = &["checkerboard", "bitmap"];
+
+/// Mitsuba 3 plugins that snell knows of but does not support yet, per element kind.
+const NOT_YET: &[(&str, &[&str])] = &[
+    (
+        "shape",
+        &[
+            "cylinder",
+            "serialized",
+            "shapegroup",
+            "instance",
+            "bsplinecurve",
+            "linearcurve",
+            "sdfgrid",
+            "ellipsoids",
+            "ellipsoidsmesh",
+            "mesh",
+        ],
+    ),
+    (
+        "bsdf",
+        &[
+            "roughdielectric",
+            "roughconductor",
+            "plastic",
+            "roughplastic",
+            "bumpmap",
+            "normalmap",
+            "blendbsdf",
+            "mask",
+            "null",
+            "principled",
+            "principledthin",
+            "hair",
+            "measured",
+            "pplastic",
+            "polarizer",
+            "retarder",
+            "circular",
+        ],
+    ),
+    (
+        "emitter",
+        &[
+            "spot",
+            "projector",
+            "sunsky",
+            "sky",
+            "sun",
+            "distant",
+            "mesh",
+        ],
+    ),
+    (
+        "sensor",
+        &[
+            "orthographic",
+            "radiancemeter",
+            "irradiancemeter",
+            "distant",
+            "batch",
+            "fluxmeter",
+        ],
+    ),
+    ("film", &["specfilm"]),
+    (
+        "rfilter",
+        &["mitchell", "catmullrom", "lanczos", "gaussian_separable"],
+    ),
+    ("sampler", &["orthogonal", "ldsampler", "low_discrepancy"]),
+    (
+        "integrator",
+        &[
+            "volpath",
+            "volpathmis",
+            "ptracer",
+            "prb",
+            "prb_basic",
+            "prbvolpath",
+            "direct_projective",
+            "prb_projective",
+            "aov",
+            "stokes",
+            "moment",
+            "depth",
+        ],
+    ),
+    (
+        "texture",
+        &["mesh_attribute", "volume", "position", "bitmap_spectral"],
+    ),
+];
+
+/// What the loader produced.
+pub(crate) struct Built {
+    pub scene: Scene,
+}
+
+pub(crate) struct Builder<'a> {
+    pub ids: HashMap<String, &'a Elem>,
+    pub warnings: Vec<Warning>,
+    b: SceneBuilder,
+    /// Material id per element (by address), so a referenced bsdf is added once.
+    material_cache: HashMap<usize, u32>,
+    default_material: Option<u32>,
+    black_material: Option<u32>,
+    image_cache: HashMap<(PathBuf, bool), Arc<Image>>,
+    camera_seen: bool,
+    integrator_seen: bool,
+    settings: RenderSettings,
+}
+
+fn render_err(loc: &Location) -> impl Fn(snell_render::RenderError) -> SceneError + '_ {
+    move |source| SceneError::Render {
+        location: loc.clone(),
+        source,
+    }
+}
+
+/// The `type` attribute of a plugin element, checked against the supported list.
+fn plugin_type<'e>(e: &'e Elem, supported: &[&str]) -> Result<&'e str, SceneError> {
+    e.check_attrs(&["type", "id", "name"])?;
+    let t = e.required("type")?;
+    let ty = t.value.as_str();
+    if supported.contains(&ty) {
+        return Ok(ty);
+    }
+    let later = NOT_YET
+        .iter()
+        .find(|(k, _)| *k == e.tag)
+        .map(|(_, l)| *l)
+        .unwrap_or(&[]);
+    if later.contains(&ty) {
+        return Err(SceneError::Unsupported {
+            location: t.loc.clone(),
+            what: format!("{} type '{ty}' (a Mitsuba 3 plugin)", e.tag),
+            hint: Some(format!(
+                "supported {} types: {}",
+                e.tag,
+                supported.join(", ")
+            )),
+        });
+    }
+    Err(SceneError::Unknown {
+        location: t.loc.clone(),
+        what: format!("{} type", e.tag),
+        found: ty.to_string(),
+        suggestions: suggest(ty, supported.iter().chain(later).copied()),
+        accepted: supported.iter().map(|s| s.to_string()).collect(),
+    })
+}
+
+fn unsupported(loc: &Location, what: impl Into<String>, hint: Option<&str>) -> SceneError {
+    SceneError::Unsupported {
+        location: loc.clone(),
+        what: what.into(),
+        hint: hint.map(str::to_string),
+    }
+}
+
+/// Reads an index of refraction: a number or one of Mitsuba's named media.
+fn ior(p: &Params, name: &'static str, default: &str) -> Result<f32, SceneError> {
+    let what = format!("parameter '{name}' of {}", p.plugin);
+    let Some(e) = p.raw(name) else {
+        return Ok(snell_optics::media::lookup(default).unwrap_or(1.0) as f32);
+    };
+    e.check_attrs(&["name", "value"])?;
+    let a = e.required("value")?;
+    let v = match e.tag.as_str() {
+        "float" | "integer" | "string" => snell_optics::media::parse_index(&a.value),
+        _ => {
+            return Err(bad(
+                &e.loc,
+                &what,
+                format!("a <{}>", e.tag),
+                "a <float> or a <string> naming a medium",
+            ));
+        }
+    };
+    match v {
+        Ok(v) if (v as f32).is_finite() => Ok(v as f32),
+        Ok(v) => Err(bad(
+            &a.loc,
+            &what,
+            v.to_string(),
+            "a finite index of refraction",
+        )),
+        Err(snell_optics::media::IndexError::Unknown { found }) => {
+            let names = snell_optics::media::MEDIA.iter().map(|m| m.0);
+            Err(SceneError::Unknown {
+                location: a.loc.clone(),
+                what: format!("medium for {what} (neither a number nor a known name)"),
+                suggestions: suggest(&found, names.clone()),
+                found,
+                accepted: names.map(str::to_string).collect(),
+            })
+        }
+        Err(e) => Err(bad(&a.loc, &what, format!("'{}'", a.value), &e.to_string())),
+    }
+}
+
+fn fresnel(p: &Params) -> Result<FresnelModel, SceneError> {
+    match p.string_opt("fresnel")? {
+        None => Ok(FresnelModel::Exact),
+        Some((s, loc)) => s.parse().map_err(|_| SceneError::Unknown {
+            location: loc,
+            what: format!("Fresnel model (snell's extension on {})", p.plugin),
+            suggestions: suggest(&s, FresnelModel::NAMES),
+            found: s,
+            accepted: FresnelModel::NAMES.iter().map(|s| s.to_string()).collect(),
+        }),
+    }
+}
+
+/// The 2D part of a `to_uv` transform.
+fn to_uv(p: &Params) -> Result<Affine2, SceneError> {
+    let m = p.transform("to_uv")?;
+    let c = m.matrix3;
+    Ok(Affine2::from_cols(
+        Vec2::new(c.x_axis.x, c.x_axis.y),
+        Vec2::new(c.y_axis.x, c.y_axis.y),
+        Vec2::new(m.translation.x, m.translation.y),
+    ))
+}
+
+fn resolve(dir: &Path, name: &str) -> PathBuf {
+    dir.join(name)
+}
+
+impl<'a> Builder<'a> {
+    pub fn new(name: String, ids: HashMap<String, &'a Elem>) -> Self {
+        Builder {
+            ids,
+            warnings: Vec::new(),
+            b: SceneBuilder::new(name),
+            material_cache: HashMap::new(),
+            default_material: None,
+            black_material: None,
+            image_cache: HashMap::new(),
+            camera_seen: false,
+            integrator_seen: false,
+            settings: RenderSettings {
+                // Mitsuba's hdrfilm default reconstruction filter.
+                filter: Filter::gaussian(0.5),
+                spp: 4,
+                ..RenderSettings::default()
+            },
+        }
+    }
+
+    fn params(&self, e: &'a Elem) -> Result<Params<'a>, SceneError> {
+        Params::new(e, &self.ids)
+    }
+
+    /// Builds everything under `<scene>`.
+    pub fn scene(mut self, root: &'a Elem) -> Result<(Built, Vec<Warning>), SceneError> {
+        root.check_attrs(&["version"])?;
+        let v = root.attr("version").ok_or_else(|| SceneError::Structure {
+            location: root.loc.clone(),
+            message: "<scene> needs a 'version' attribute, e.g. <scene version=\"3.0.0\">".into(),
+        })?;
+        let major = v.value.split('.').next().unwrap_or("");
+        if !matches!(major, "2" | "3") {
+            return Err(bad(
+                &v.loc,
+                "scene version",
+                format!("'{}'", v.value),
+                "a Mitsuba 3 scene version such as 3.0.0 (2.x is read as 3.x)",
+            ));
+        }
+        if major == "2" {
+            self.warnings.push(Warning {
+                location: v.loc.clone(),
+                message: format!(
+                    "scene version {} is read with Mitsuba 3's parameter names (no 0.6 → 3 upgrade)",
+                    v.value
+                ),
+            });
+        }
+        for c in &root.children {
+            match c.tag.as_str() {
+                "shape" => self.shape(c)?,
+                "emitter" => self.top_emitter(c)?,
+                "sensor" => {
+                    if self.camera_seen {
+                        self.warnings.push(Warning {
+                            location: c.loc.clone(),
+                            message: "a second <sensor> is ignored: snell renders the first".into(),
+                        });
+                    } else {
+                        self.sensor(c)?;
+                        self.camera_seen = true;
+                    }
+                }
+                "integrator" => {
+                    if self.integrator_seen {
+                        return Err(SceneError::Structure {
+                            location: c.loc.clone(),
+                            message: "a second <integrator>; a scene has one".into(),
+                        });
+                    }
+                    self.integrator(c)?;
+                    self.integrator_seen = true;
+                }
+                "bsdf" | "texture" => {
+                    // Declarations referenced by id; check them now so errors point here.
+                    if c.attr("id").is_none() {
+                        self.warnings.push(Warning {
+                            location: c.loc.clone(),
+                            message: format!(
+                                "a <{}> without an id at the top level is never used",
+                                c.tag
+                            ),
+                        });
+                    }
+                    if c.tag == "bsdf" {
+                        self.material(c)?;
+                    } else {
+                        self.texture(&self.params(c)?, c)?;
+                    }
+                }
+                "medium" | "phase" | "volume" => {
+                    return Err(unsupported(
+                        &c.loc,
+                        format!("<{}> (participating media)", c.tag),
+                        Some(
+                            "snell renders surfaces only: dielectric interfaces without absorption",
+                        ),
+                    ));
+                }
+                other => {
+                    let accepted = [
+                        "shape",
+                        "emitter",
+                        "sensor",
+                        "integrator",
+                        "bsdf",
+                        "texture",
+                        "default",
+                        "include",
+                    ];
+                    return Err(SceneError::Unknown {
+                        location: c.loc.clone(),
+                        what: "element inside <scene>".into(),
+                        found: format!("<{other}>"),
+                        suggestions: suggest(other, accepted)
+                            .into_iter()
+                            .map(|s| format!("<{s}>"))
+                            .collect(),
+                        accepted: accepted.iter().map(|s| format!("<{s}>")).collect(),
+                    });
+                }
+            }
+        }
+        if !self.camera_seen {
+            return Err(SceneError::Structure {
+                location: root.loc.clone(),
+                message: "the scene has no <sensor>; add a <sensor type=\"perspective\">".into(),
+            });
+        }
+        let settings = self.settings.clone();
+        self.b.settings(settings);
+        let scene = self.b.build().map_err(render_err(&root.loc))?;
+        Ok((Built { scene }, self.warnings))
+    }
+
+    // ----- sensor, film, sampler, filter, integrator -------------------------------------------
+
+    fn sensor(&mut self, e: &'a Elem) -> Result<(), SceneError> {
+        let ty = plugin_type(e, SENSORS)?;
+        let p = self.params(e)?;
+        let to_world = p.transform("to_world")?;
+        let aspect_axis = {
+            let (s, loc) = p.string("fov_axis", "x")?;
+            FovAxis::from_name(&s).map_err(|_| SceneError::Unknown {
+                location: loc,
+                what: "fov_axis".into(),
+                suggestions: suggest(&s, ["x", "y", "diagonal", "smaller", "larger"]),
+                found: s.clone(),
+                accepted: ["x", "y", "diagonal", "smaller", "larger"]
+                    .map(str::to_string)
+                    .to_vec(),
+            })?
+        };
+        let (fov, axis) = match (p.float_opt("fov")?, p.string_opt("focal_length")?) {
+            (Some(_), Some((_, loc))) => {
+                return Err(SceneError::Structure {
+                    location: loc,
+                    message: "give either 'fov' or 'focal_length', not both".into(),
+                });
+            }
+            (Some(f), None) => (f, aspect_axis),
+            (None, f) => {
+                let (s, loc) = f.unwrap_or(("50mm".into(), e.loc.clone()));
+                let mm = s.trim().strip_suffix("mm").unwrap_or(s.trim());
+                let v = crate::params::parse_f64(mm, &loc, "focal_length")?;
+                if v <= 0.0 {
+                    return Err(bad(
+                        &loc,
+                        "focal_length",
+                        s.clone(),
+                        "a length > 0 such as 50mm",
+                    ));
+                }
+                // A 35 mm film's diagonal (36 × 24 mm), as Mitsuba's parse_fov.
+                let diag = (36.0f64 * 36.0 + 24.0 * 24.0).sqrt();
+                (
+                    (2.0 * (diag / (2.0 * v)).atan()).to_degrees() as f32,
+                    FovAxis::Diagonal,
+                )
+            }
+        };
+        let near = p.float_checked("near_clip", 1e-2, |v| v > 0.0, "a distance > 0")?;
+        let far = p.float_checked("far_clip", 1e4, |v| v > 0.0, "a distance > 0")?;
+        for k in ["principal_point_offset_x", "principal_point_offset_y"] {
+            let v = match k {
+                "principal_point_offset_x" => p.float("principal_point_offset_x", 0.0)?,
+                _ => p.float("principal_point_offset_y", 0.0)?,
+            };
+            if v != 0.0 {
+                return Err(unsupported(&p.loc_of(k), format!("a non-zero {k}"), None));
+            }
+        }
+        let (aperture, focus) = if ty == "thinlens" {
+            let a = p
+                .float_opt("aperture_radius")?
+                .ok_or_else(|| missing(&p, "aperture_radius"))?;
+            let f = p
+                .float_opt("focus_distance")?
+                .ok_or_else(|| missing(&p, "focus_distance"))?;
+            (Some((a, p.loc_of("aperture_radius"))), Some(f))
+        } else {
+            (None, None)
+        };
+        // Film and sampler.
+        let films = p.objects("film");
+        let samplers = p.objects("sampler");
+        for list in [&films, &samplers] {
+            if list.len() > 1 {
+                return Err(SceneError::Structure {
+                    location: list[1].loc.clone(),
+                    message: format!("a sensor has one <{}>", list[1].elem.tag),
+                });
+            }
+        }
+        let (width, height) = match films.first() {
+            Some(f) => self.film(f.elem)?,
+            None => (768, 576),
+        };
+        if let Some(s) = samplers.first() {
+            self.sampler(s.elem)?;
+        }
+        p.finish(
+            &[
+                ("shutter_open", "snell renders static scenes"),
+                ("shutter_close", "snell renders static scenes"),
+                ("shutter_open_time", "snell renders static scenes"),
+                ("srf", "snell renders in RGB"),
+            ],
+            &mut self.warnings,
+        )?;
+        let mut cam = Camera::perspective(to_world, fov, axis, width, height)
+            .map_err(render_err(&e.loc))?
+            .with_clip(near, far)
+            .map_err(render_err(&e.loc))?;
+        if let (Some((a, aloc)), Some(f)) = (aperture, focus) {
+            cam = cam.with_thin_lens(a, f).map_err(render_err(&aloc))?;
+        }
+        self.b.camera(cam);
+        Ok(())
+    }
+
+    fn film(&mut self, e: &'a Elem) -> Result<(u32, u32), SceneError> {
+        plugin_type(e, FILMS)?;
+        let p = self.params(e)?;
+        let side = |name: &'static str, d: i64| p.int(name, d, 1..=i64::from(MAX_RESOLUTION));
+        let w = side("width", 768)? as u32;
+        let h = side("height", 576)? as u32;
+        for k in [
+            "crop_offset_x",
+            "crop_offset_y",
+            "crop_width",
+            "crop_height",
+        ] {
+            if p.has(k) {
+                return Err(unsupported(
+                    &p.loc_of(k),
+                    format!("the film's '{k}'"),
+                    Some("render a window with `snell render --crop x0,y0,x1,y1`"),
+                ));
+            }
+        }
+        let filters = p.objects("rfilter");
+        if let Some(f) = filters.get(1) {
+            return Err(SceneError::Structure {
+                location: f.loc.clone(),
+                message: "a film has one <rfilter>".into(),
+            });
+        }
+        if let Some(f) = filters.first() {
+            self.settings.filter = self.rfilter(f.elem)?;
+        }
+        p.finish(
+            &[
+                (
+                    "file_format",
+                    "the output format follows the -o file's extension",
+                ),
+                ("pixel_format", "snell writes RGB"),
+                ("component_format", "snell writes 32-bit float EXR"),
+                (
+                    "sample_border",
+                    "snell's filter importance sampling needs no border",
+                ),
+                ("compensate", "snell accumulates exactly (fixed point)"),
+                ("banner", "snell draws no banner"),
+                (
+                    "high_quality_edges",
+                    "snell's filter importance sampling needs no border",
+                ),
+            ],
+            &mut self.warnings,
+        )?;
+        Ok((w, h))
+    }
+
+    fn rfilter(&mut self, e: &'a Elem) -> Result<Filter, SceneError> {
+        let ty = plugin_type(e, RFILTERS)?;
+        let p = self.params(e)?;
+        let f = match ty {
+            "box" => Filter::BOX,
+            "tent" => Filter::Tent {
+                radius: p.float_checked(
+                    "radius",
+                    1.0,
+                    |r| r > 0.0 && r <= 16.0,
+                    "a radius in (0, 16] pixels",
+                )?,
+            },
+            _ => Filter::gaussian(p.float_checked(
+                "stddev",
+                0.5,
+                |s| s > 0.0 && s <= 4.0,
+                "a standard deviation in (0, 4] pixels",
+            )?),
+        };
+        f.validate().map_err(render_err(&e.loc))?;
+        p.finish(&[], &mut self.warnings)?;
+        Ok(f)
+    }
+
+    fn sampler(&mut self, e: &'a Elem) -> Result<(), SceneError> {
+        let ty = plugin_type(e, SAMPLERS)?;
+        let p = self.params(e)?;
+        self.settings.spp = p.int("sample_count", 4, 1..=i64::from(MAX_SPP))? as u32;
+        self.settings.seed = p.int("seed", 0, 0..=i64::MAX)? as u64;
+        if ty != "independent" {
+            self.warnings.push(Warning {
+                location: e.loc.clone(),
+                message: format!(
+                    "sampler '{ty}': snell draws independent samples (seeded per pixel and sample); \
+                     the image converges to the same result"
+                ),
+            });
+        }
+        p.finish(
+            &[("jitter", "snell draws independent samples")],
+            &mut self.warnings,
+        )?;
+        Ok(())
+    }
+
+    fn integrator(&mut self, e: &'a Elem) -> Result<(), SceneError> {
+        let ty = plugin_type(e, INTEGRATORS)?;
+        let p = self.params(e)?;
+        let depth = |d: i64| -> Result<i64, SceneError> {
+            let v = p.int("max_depth", d, -1..=1_000_000)?;
+            if v == 0 {
+                return Err(bad(
+                    &p.loc_of("max_depth"),
+                    "max_depth",
+                    "0",
+                    "-1 (unbounded) or a depth ≥ 1",
+                ));
+            }
+            Ok(v)
+        };
+        let integrator = match ty {
+            "path" => Integrator::Path {
+                max_depth: depth(-1)? as i32,
+                rr_depth: p.int("rr_depth", 5, 1..=1_000_000)? as u32,
+                hide_emitters: p.bool("hide_emitters", false)?,
+            },
+            "direct" => {
+                for k in ["emitter_samples", "bsdf_samples", "shading_samples"] {
+                    if p.has(k) {
+                        self.warnings.push(Warning {
+                            location: p.loc_of(k),
+                            message: format!(
+                                "integrator 'direct': '{k}' is ignored: snell takes one light and \
+                                 one BSDF sample per pixel sample (the same expected image)"
+                            ),
+                        });
+                    }
+                }
+                let _ = (
+                    p.raw("emitter_samples"),
+                    p.raw("bsdf_samples"),
+                    p.raw("shading_samples"),
+                );
+                // Direct illumination = paths of two vertices, never ended by roulette.
+                Integrator::Path {
+                    max_depth: 2,
+                    rr_depth: u32::MAX,
+                    hide_emitters: p.bool("hide_emitters", false)?,
+                }
+            }
+            _ => Integrator::whitted().with_max_depth(depth(16)? as i32),
+        };
+        p.finish(&[], &mut self.warnings)?;
+        self.b.integrator(integrator);
+        Ok(())
+    }
+
+    // ----- materials and textures ----------------------------------------------------------------
+
+    fn default_material(&mut self, loc: &Location) -> Result<u32, SceneError> {
+        if let Some(m) = self.default_material {
+            return Ok(m);
+        }
+        let m = self
+            .b
+            .material(Material::Diffuse(Diffuse::new(Color::splat(0.5))))
+            .map_err(render_err(loc))?;
+        self.default_material = Some(m);
+        Ok(m)
+    }
+
+    fn black_material(&mut self, loc: &Location) -> Result<u32, SceneError> {
+        if let Some(m) = self.black_material {
+            return Ok(m);
+        }
+        let m = self
+            .b
+            .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
+            .map_err(render_err(loc))?;
+        self.black_material = Some(m);
+        Ok(m)
+    }
+
+    /// Adds the material of a `<bsdf>` element (once per element).
+    fn material(&mut self, e: &'a Elem) -> Result<u32, SceneError> {
+        let key = e as *const Elem as usize;
+        if let Some(&m) = self.material_cache.get(&key) {
+            return Ok(m);
+        }
+        let m = self.bsdf(e)?;
+        let id = self.b.material(m).map_err(render_err(&e.loc))?;
+        self.material_cache.insert(key, id);
+        Ok(id)
+    }
+
+    fn bsdf(&mut self, e: &'a Elem) -> Result<Material, SceneError> {
+        let ty = plugin_type(e, BSDFS)?;
+        let p = self.params(e)?;
+        let m = match ty {
+            "diffuse" => Material::Diffuse(Diffuse {
+                reflectance: self.texture_param(&p, "reflectance", Color::splat(0.5))?,
+            }),
+            "dielectric" => {
+                let d = Dielectric {
+                    int_ior: ior(&p, "int_ior", "bk7")?,
+                    ext_ior: ior(&p, "ext_ior", "air")?,
+                    fresnel: fresnel(&p)?,
+                    specular_reflectance: p.color("specular_reflectance", Color::ONE)?,
+                    specular_transmittance: p.color("specular_transmittance", Color::ONE)?,
+                };
+                Material::Dielectric(d)
+            }
+            "thindielectric" => {
+                let d = ThinDielectric {
+                    int_ior: ior(&p, "int_ior", "bk7")?,
+                    ext_ior: ior(&p, "ext_ior", "air")?,
+                    fresnel: fresnel(&p)?,
+                };
+                for k in ["specular_reflectance", "specular_transmittance"] {
+                    let c = match k {
+                        "specular_reflectance" => p.color("specular_reflectance", Color::ONE)?,
+                        _ => p.color("specular_transmittance", Color::ONE)?,
+                    };
+                    if c != Color::ONE {
+                        return Err(unsupported(
+                            &p.loc_of(k),
+                            format!("'{k}' other than 1 on thindielectric"),
+                            None,
+                        ));
+                    }
+                }
+                Material::ThinDielectric(d)
+            }
+            "conductor" => {
+                let tint = p.color("specular_reflectance", Color::ONE)?;
+                let eta = p.color_opt("eta")?;
+                let k = p.color_opt("k")?;
+                let material = p.string_opt("material")?;
+                let index = match (eta, k, material) {
+                    (Some(_), _, Some((_, loc))) | (_, Some(_), Some((_, loc))) => {
+                        return Err(SceneError::Structure {
+                            location: loc,
+                            message: "conductor: give either 'material' or 'eta' and 'k', not both"
+                                .into(),
+                        });
+                    }
+                    (Some(eta), Some(k), None) => Some((eta, k)),
+                    (Some(_), None, None) => return Err(missing(&p, "k")),
+                    (None, Some(_), None) => return Err(missing(&p, "eta")),
+                    (None, None, m) => {
+                        let (name, loc) = m.unwrap_or(("none".into(), e.loc.clone()));
+                        if name == "none" {
+                            None
+                        } else {
+                            let (eta, k) = crate::metals::lookup(&name).ok_or_else(|| {
+                                let names = std::iter::once("none")
+                                    .chain(crate::metals::METALS.iter().map(|m| m.0));
+                                SceneError::Unknown {
+                                    location: loc.clone(),
+                                    what: "conductor material".into(),
+                                    suggestions: suggest(&name, names.clone()),
+                                    found: name.clone(),
+                                    accepted: names.map(str::to_string).collect(),
+                                }
+                            })?;
+                            Some((Color::from_array(eta), Color::from_array(k)))
+                        }
+                    }
+                };
+                Material::Conductor(Conductor {
+                    index,
+                    specular_reflectance: tint,
+                })
+            }
+            _ => {
+                let inner = p.objects("bsdf");
+                match inner[..] {
+                    [one] => {
+                        let m = self.bsdf(one.elem)?;
+                        if matches!(m, Material::TwoSided(_)) {
+                            return Err(SceneError::Structure {
+                                location: one.loc.clone(),
+                                message: "twosided inside twosided".into(),
+                            });
+                        }
+                        Material::TwoSided(Box::new(m))
+                    }
+                    [] => {
+                        return Err(SceneError::Structure {
+                            location: e.loc.clone(),
+                            message: "bsdf 'twosided' needs one nested <bsdf>".into(),
+                        });
+                    }
+                    [_, second, ..] => {
+                        return Err(unsupported(
+                            &second.loc,
+                            "twosided with a different bsdf on each side",
+                            Some("give one nested <bsdf>, used on both sides"),
+                        ));
+                    }
+                }
+            }
+        };
+        p.finish(&[], &mut self.warnings)?;
+        Ok(m)
+    }
+
+    /// A texture-valued parameter: a colour, or a nested/referenced `<texture>`.
+    fn texture_param(
+        &mut self,
+        p: &Params<'a>,
+        name: &'static str,
+        default: Color,
+    ) -> Result<Texture, SceneError> {
+        if let Some(o) = p.named_object(name) {
+            if o.elem.tag != "texture" {
+                return Err(bad(
+                    &o.loc,
+                    &format!("parameter '{name}' of {}", p.plugin),
+                    format!("a <{}>", o.elem.tag),
+                    "a colour or a <texture>",
+                ));
+            }
+            if p.has(name) {
+                return Err(SceneError::Structure {
+                    location: o.loc.clone(),
+                    message: format!("'{name}' is given twice (a value and a texture)"),
+                });
+            }
+            let tp = self.params(o.elem)?;
+            return self.texture(&tp, o.elem);
+        }
+        match p.raw(name) {
+            None => Ok(Texture::Constant(default)),
+            Some(e) => Ok(Texture::Constant(color_of(
+                e,
+                &format!("parameter '{name}' of {}", p.plugin),
+            )?)),
+        }
+    }
+
+    fn texture(&mut self, p: &Params<'a>, e: &'a Elem) -> Result<Texture, SceneError> {
+        let ty = plugin_type(e, TEXTURES)?;
+        let t = match ty {
+            "checkerboard" => Texture::Checkerboard {
+                color0: p.color("color0", Color::splat(0.4))?,
+                color1: p.color("color1", Color::splat(0.2))?,
+                to_uv: to_uv(p)?,
+            },
+            _ => {
+                let (file, loc) = p
+                    .string_opt("filename")?
+                    .ok_or_else(|| missing(p, "filename"))?;
+                let raw = p.bool("raw", false)?;
+                if let Some((f, floc)) = p.string_opt("filter_type")?
+                    && f != "bilinear"
+                {
+                    self.warnings.push(Warning {
+                        location: floc,
+                        message: format!("bitmap filter_type '{f}': snell filters bilinearly"),
+                    });
+                }
+                if let Some((w, wloc)) = p.string_opt("wrap_mode")?
+                    && w != "repeat"
+                {
+                    self.warnings.push(Warning {
+                        location: wloc,
+                        message: format!("bitmap wrap_mode '{w}': snell repeats the image"),
+                    });
+                }
+                let image = self.image(&e.dir, &file, raw, &loc, "texture")?;
+                Texture::Bitmap {
+                    image,
+                    to_uv: to_uv(p)?,
+                }
+            }
+        };
+        p.finish(
+            &[("format", "snell stores textures as float RGB")],
+            &mut self.warnings,
+        )?;
+        Ok(t)
+    }
+
+    fn image(
+        &mut self,
+        dir: &Path,
+        file: &str,
+        raw: bool,
+        loc: &Location,
+        what: &str,
+    ) -> Result<Arc<Image>, SceneError> {
+        let path = resolve(dir, file);
+        if let Some(i) = self.image_cache.get(&(path.clone(), raw)) {
+            return Ok(i.clone());
+        }
+        let read = if what == "envmap" && path.extension().and_then(|x| x.to_str()) == Some("exr") {
+            read_exr_rgb(&path)
+        } else {
+            read_image_rgb(&path, raw)
+        };
+        let img = Arc::new(read.map_err(|e| SceneError::File {
+            location: loc.clone(),
+            what: what.into(),
+            path: path.clone(),
+            message: match e {
+                snell_render::RenderError::Io { source, .. } => source.to_string(),
+                snell_render::RenderError::Image { message, .. } => message,
+                other => other.to_string(),
+            },
+        })?);
+        if img.width == 0
+            || img.height == 0
+            || img.pixels.len() != (img.width as usize) * (img.height as usize)
+        {
+            return Err(SceneError::File {
+                location: loc.clone(),
+                what: what.into(),
+                path,
+                message: "the image is empty".into(),
+            });
+        }
+        self.image_cache.insert((path, raw), img.clone());
+        Ok(img)
+    }
+
+    // ----- shapes and emitters -------------------------------------------------------------------
+
+    fn shape(&mut self, e: &'a Elem) -> Result<(), SceneError> {
+        let ty = plugin_type(e, SHAPES)?;
+        let p = self.params(e)?;
+        let to_world = p.transform("to_world")?;
+        let flip = p.bool("flip_normals", false)?;
+        let shape = match ty {
+            "sphere" => {
+                let center = p.point_opt("center")?.unwrap_or(Vec3::ZERO);
+                let radius = p.float_checked("radius", 1.0, |r| r > 0.0, "a radius > 0")?;
+                let m = to_world
+                    * Affine3A::from_translation(center)
+                    * Affine3A::from_scale(Vec3::splat(radius));
+                Shape::sphere_transformed(m)
+            }
+            "rectangle" => Shape::rectangle(to_world),
+            "disk" => Shape::disk(to_world),
+            "cube" => Shape::cuboid(to_world),
+            _ => {
+                let (file, loc) = p
+                    .string_opt("filename")?
+                    .ok_or_else(|| missing(&p, "filename"))?;
+                let face_normals = p.bool("face_normals", false)?;
+                let flip_uv = if ty == "obj" {
+                    p.bool("flip_tex_coords", true)?
+                } else {
+                    false
+                };
+                let path = resolve(&e.dir, &file);
+                let ext_ok = path
+                    .extension()
+                    .and_then(|x| x.to_str())
+                    .is_some_and(|x| x.eq_ignore_ascii_case(ty));
+                if !ext_ok {
+                    self.warnings.push(Warning {
+                        location: loc.clone(),
+                        message: format!("'{file}' does not end in .{ty}; reading it as {ty}"),
+                    });
+                }
+                if !path.is_file() {
+                    return Err(SceneError::File {
+                        location: loc,
+                        what: "mesh".into(),
+                        path,
+                        message: "no such file".into(),
+                    });
+                }
+                let loaded = if ty == "obj" {
+                    TriangleMesh::load_obj(&path)
+                } else {
+                    TriangleMesh::load_ply(&path)
+                };
+                let mut mesh = loaded.map_err(|err| SceneError::File {
+                    location: loc.clone(),
+                    what: "mesh".into(),
+                    path: path.clone(),
+                    message: match err {
+                        snell_render::RenderError::Mesh { message, .. } => message,
+                        snell_render::RenderError::Io { source, .. } => source.to_string(),
+                        other => other.to_string(),
+                    },
+                })?;
+                if face_normals {
+                    mesh.normals = None;
+                }
+                if flip_uv && let Some(uvs) = mesh.uvs.as_mut() {
+                    for uv in uvs.iter_mut() {
+                        uv.y = 1.0 - uv.y;
+                    }
+                }
+                let s = Shape::mesh(mesh, to_world).map_err(render_err(&loc))?;
+                if s.degenerate_triangles() > 0 {
+                    self.warnings.push(Warning {
+                        location: loc.clone(),
+                        message: format!(
+                            "{}: {} degenerate (zero-area) triangles skipped",
+                            file,
+                            s.degenerate_triangles()
+                        ),
+                    });
+                }
+                Ok(s)
+            }
+        }
+        .map_err(render_err(&e.loc))?
+        .flip_normals(flip);
+        for k in ["interior", "exterior"] {
+            if p.named_object(if k == "interior" {
+                "interior"
+            } else {
+                "exterior"
+            })
+            .is_some()
+            {
+                return Err(unsupported(
+                    &e.loc,
+                    format!("a shape's {k} medium"),
+                    Some("snell renders surfaces only"),
+                ));
+            }
+        }
+        let media = p.objects("medium");
+        if let Some(m) = media.first() {
+            return Err(unsupported(&m.loc, "<medium> (participating media)", None));
+        }
+        let emitters = p.objects("emitter");
+        let radiance = match emitters[..] {
+            [] => None,
+            [one] => Some(self.area(one.elem)?),
+            [_, second, ..] => {
+                return Err(SceneError::Structure {
+                    location: second.loc.clone(),
+                    message: "a shape has at most one area <emitter>".into(),
+                });
+            }
+        };
+        let bsdfs = p.objects("bsdf");
+        let material = match bsdfs[..] {
+            // Mitsuba: a shape without a bsdf is diffuse 0.5, or black if it emits.
+            [] if radiance.is_some() => self.black_material(&e.loc)?,
+            [] => self.default_material(&e.loc)?,
+            [one] => self.material(one.elem)?,
+            [_, second, ..] => {
+                return Err(SceneError::Structure {
+                    location: second.loc.clone(),
+                    message: "a shape has one <bsdf>".into(),
+                });
+            }
+        };
+        p.finish(&[], &mut self.warnings)?;
+        match radiance {
+            None => self.b.shape(shape, material),
+            Some(r) => self.b.emitter(shape, material, r),
+        }
+        .map_err(render_err(&e.loc))?;
+        Ok(())
+    }
+
+    fn area(&mut self, e: &'a Elem) -> Result<Color, SceneError> {
+        let ty = plugin_type(e, EMITTERS)?;
+        if ty != "area" {
+            return Err(SceneError::Structure {
+                location: e.loc.clone(),
+                message: format!(
+                    "emitter '{ty}' inside a <shape>; only 'area' emitters go in shapes"
+                ),
+            });
+        }
+        let p = self.params(e)?;
+        let r = p
+            .color_opt("radiance")?
+            .ok_or_else(|| missing(&p, "radiance"))?;
+        p.finish(&[], &mut self.warnings)?;
+        Ok(r)
+    }
+
+    fn top_emitter(&mut self, e: &'a Elem) -> Result<(), SceneError> {
+        let ty = plugin_type(e, EMITTERS)?;
+        let p = self.params(e)?;
+        let light = match ty {
+            "area" => {
+                return Err(SceneError::Structure {
+                    location: e.loc.clone(),
+                    message: "an 'area' emitter belongs inside the <shape> that emits".into(),
+                });
+            }
+            "constant" => Light::Constant {
+                radiance: p.color("radiance", Color::ONE)?,
+            },
+            "point" => {
+                let tw = p.transform("to_world")?;
+                let position = match p.point_opt("position")? {
+                    Some(pos) => {
+                        if tw != Affine3A::IDENTITY {
+                            return Err(SceneError::Structure {
+                                location: p.loc_of("position"),
+                                message: "point: give either 'position' or 'to_world', not both"
+                                    .into(),
+                            });
+                        }
+                        pos
+                    }
+                    None => tw.translation.into(),
+                };
+                Light::Point {
+                    position,
+                    intensity: p.color("intensity", Color::ONE)?,
+                }
+            }
+            "directional" => {
+                let tw = p.transform("to_world")?;
+                let direction = match p.point_opt("direction")? {
+                    Some(d) => d,
+                    None => tw.transform_vector3(Vec3::Z),
+                };
+                if !(direction.is_finite() && direction.length() > 0.0) {
+                    return Err(bad(
+                        &p.loc_of("direction"),
+                        "directional emitter direction",
+                        format!("{direction}"),
+                        "a non-zero vector",
+                    ));
+                }
+                Light::Directional {
+                    direction: direction.normalize(),
+                    irradiance: p.color("irradiance", Color::ONE)?,
+                }
+            }
+            _ => {
+                let (file, loc) = p
+                    .string_opt("filename")?
+                    .ok_or_else(|| missing(&p, "filename"))?;
+                let scale = p.float_checked("scale", 1.0, |s| s >= 0.0, "a number ≥ 0")?;
+                let tw = p.transform("to_world")?;
+                let image = self.image(&e.dir, &file, false, &loc, "envmap")?;
+                Light::EnvMap(EnvMap::new(image, tw, scale).map_err(render_err(&e.loc))?)
+            }
+        };
+        p.finish(
+            &[
+                ("filter_type", "snell looks environment maps up per texel"),
+                ("mis_compensation", "snell samples the map by luminance"),
+                ("sampling_weight", "snell samples every light alike"),
+            ],
+            &mut self.warnings,
+        )?;
+        self.b.light(light).map_err(render_err(&e.loc))?;
+        Ok(())
+    }
+}
+
+fn missing(p: &Params, name: &str) -> SceneError {
+    SceneError::Structure {
+        location: p.loc().clone(),
+        message: format!("{} needs the parameter '{name}'", p.plugin),
+    }
+}

@@ -1,0 +1,127 @@
+//! # snell-scene
+//!
+//! Loads scenes written in Mitsuba 3's XML format (a documented subset: `docs/scene-format.md`) into
+//! [`snell_render::scene::Scene`], with Mitsuba's parameter names, defaults and units, so the same file
+//! renders the same image in both.
+//!
+//! ```no_run
+//! let (scene, warnings) = snell_scene::load_file("scenes/glass_sphere.xml", &[])?;
+//! for w in &warnings {
+//!     eprintln!("warning: {w}");
+//! }
+//! # Ok::<(), snell_scene::SceneError>(())
+//! ```
+//!
+//! What it owns: XML structure (`<default>`, `$name`, `-D`, `id`/`<ref>`, `<include>`), values and
+//! transforms, and the mapping of each supported plugin onto the renderer's types. What it must not
+//! know: how anything is rendered. Every problem is a [`SceneError`] with the file, line and column,
+//! what was found and what is accepted; harmless parameters that snell does not honour are
+//! [`Warning`]s. Nothing here panics on any input (the loader is fuzzed, see `fuzz/`).
+
+#![warn(missing_docs)]
+#![forbid(unsafe_code)]
+
+mod build;
+pub mod error;
+pub mod metals;
+mod params;
+mod transform;
+mod xml;
+
+pub use error::{Location, SceneError, Warning};
+
+use snell_render::scene::Scene;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use xml::Elem;
+
+/// Collects every element with an `id` (except `<ref>`s), rejecting duplicates.
+fn collect_ids<'a>(e: &'a Elem, ids: &mut HashMap<String, &'a Elem>) -> Result<(), SceneError> {
+    if e.tag != "ref"
+        && let Some(id) = e.attr("id")
+    {
+        if let Some(prev) = ids.get(&id.value) {
+            return Err(SceneError::Structure {
+                location: id.loc.clone(),
+                message: format!("id '{}' is used twice (first at {})", id.value, prev.loc),
+            });
+        }
+        ids.insert(id.value.clone(), e);
+    }
+    for c in &e.children {
+        collect_ids(c, ids)?;
+    }
+    Ok(())
+}
+
+fn build(
+    root: Elem,
+    name: String,
+    mut warnings: Vec<Warning>,
+) -> Result<(Scene, Vec<Warning>), SceneError> {
+    let mut ids = HashMap::new();
+    collect_ids(&root, &mut ids)?;
+    let (built, w) = build::Builder::new(name, ids).scene(&root)?;
+    warnings.extend(w);
+    Ok((built.scene, warnings))
+}
+
+/// Loads a scene file. `defines` are `-D name=value` pairs: they override the file's `<default>`s
+/// and are substituted for `$name` in attribute values. Relative file names (meshes, textures,
+/// includes) resolve against the directory of the file that names them.
+///
+/// Returns the scene and the warnings (harmless parameters that are not honoured, unused `-D`s).
+pub fn load_file(
+    path: impl AsRef<Path>,
+    defines: &[(String, String)],
+) -> Result<(Scene, Vec<Warning>), SceneError> {
+    let path = path.as_ref();
+    let mut reader = xml::Reader::new(defines);
+    let root = reader.read_file(path, None)?;
+    reader.finish(&root.loc);
+    let name = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("scene")
+        .to_string();
+    build(root, name, std::mem::take(&mut reader.warnings))
+}
+
+/// Loads a scene from a string. `file` names it in messages (and gives the scene its name);
+/// relative file names resolve against `base_dir`.
+pub fn load_str(
+    xml_text: &str,
+    file: impl AsRef<Path>,
+    base_dir: impl AsRef<Path>,
+    defines: &[(String, String)],
+) -> Result<(Scene, Vec<Warning>), SceneError> {
+    let file = file.as_ref();
+    let mut reader = xml::Reader::new(defines);
+    let root = reader.read_str(
+        xml_text,
+        Arc::new(file.to_path_buf()),
+        Arc::new(PathBuf::from(base_dir.as_ref())),
+    )?;
+    reader.finish(&root.loc);
+    let name = file
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("scene")
+        .to_string();
+    build(root, name, std::mem::take(&mut reader.warnings))
+}
+
+/// Parses a `-D` argument `name=value`.
+pub fn parse_define(s: &str) -> Result<(String, String), String> {
+    let (n, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("'{s}' is not name=value"))?;
+    let n = n.trim();
+    if n.is_empty() || !n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        return Err(format!(
+            "'{s}': the name must be letters, digits and '_' (expected name=value)"
+        ));
+    }
+    Ok((n.to_string(), v.to_string()))
+}

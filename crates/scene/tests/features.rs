@@ -1,0 +1,225 @@
+//! What the supported parts of the format mean: transform order, look-at, defaults, named media and
+//! metals, emitters and the camera, checked against their definitions.
+
+use glam::Vec3;
+use snell_render::camera::Camera;
+use snell_render::image_io::{Image, write_image};
+use snell_render::integrator::Integrator;
+use snell_render::light::Light;
+use snell_render::material::Material;
+use snell_scene::load_str;
+
+const SENSOR: &str = r#"<sensor type="perspective"><float name="fov" value="40"/></sensor>"#;
+
+fn load(body: &str) -> snell_render::scene::Scene {
+    let xml = format!("<scene version=\"3.0.0\">{SENSOR}{body}</scene>");
+    load_str(&xml, "t.xml", std::env::temp_dir(), &[])
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0
+}
+
+fn close(a: Vec3, b: Vec3) -> bool {
+    (a - b).abs().max_element() < 1e-4
+}
+
+#[test]
+fn transforms_compose_in_mitsubas_order() {
+    // Scale first, then translate: a unit sphere scaled by 2 and moved by (10, 0, 0) spans x ∈ [8, 12].
+    let s = load(
+        r#"<shape type="sphere"><transform name="to_world"><scale value="2"/><translate x="10"/></transform></shape>"#,
+    );
+    let b = s.geometry().shapes()[0].bounds();
+    assert!(
+        close(b.min, Vec3::new(8.0, -2.0, -2.0)) && close(b.max, Vec3::new(12.0, 2.0, 2.0)),
+        "{b:?}"
+    );
+    // Translate first, then scale: the centre moves to (20, 0, 0).
+    let s = load(
+        r#"<shape type="sphere"><transform name="to_world"><translate x="10"/><scale value="2"/></transform></shape>"#,
+    );
+    let b = s.geometry().shapes()[0].bounds();
+    assert!(close(b.min, Vec3::new(18.0, -2.0, -2.0)), "{b:?}");
+    // Rotation is right-handed: +90° about x takes +y to +z, so a rectangle stretched along y by 2
+    // and then rotated spans z ∈ [-2, 2] and lies in y = 0.
+    let s = load(
+        r#"<shape type="rectangle"><transform name="to_world"><scale x="1" y="2"/><rotate x="1" angle="90"/></transform></shape>"#,
+    );
+    let b = s.geometry().shapes()[0].bounds();
+    assert!(
+        (b.max.z - 2.0).abs() < 1e-4 && b.max.y.abs() < 1e-4,
+        "{b:?}"
+    );
+    // A matrix is row-major: this one translates by (1, 2, 3).
+    let s = load(
+        r#"<shape type="sphere"><transform name="to_world"><matrix value="1 0 0 1  0 1 0 2  0 0 1 3  0 0 0 1"/></transform></shape>"#,
+    );
+    let c = s.geometry().shapes()[0].bounds().centroid();
+    assert!(close(c, Vec3::new(1.0, 2.0, 3.0)), "{c}");
+    // center and radius are applied before to_world.
+    let s = load(
+        r#"<shape type="sphere"><point name="center" x="1" y="0" z="0"/><float name="radius" value="0.5"/><transform name="to_world"><scale value="2"/></transform></shape>"#,
+    );
+    let b = s.geometry().shapes()[0].bounds();
+    assert!(close(b.min, Vec3::new(1.0, -1.0, -1.0)), "{b:?}");
+}
+
+#[test]
+fn the_sensor_follows_mitsuba() {
+    let xml = r#"<scene version="3.0.0"><sensor type="thinlens"><float name="fov" value="30"/><string name="fov_axis" value="y"/>
+        <float name="aperture_radius" value="0.1"/><float name="focus_distance" value="4"/>
+        <transform name="to_world"><lookat origin="0, 1, 5" target="0, 1, 0" up="0, 1, 0"/></transform>
+        <film type="hdrfilm"><integer name="width" value="200"/><integer name="height" value="100"/></film>
+        <sampler type="independent"><integer name="sample_count" value="9"/><integer name="seed" value="3"/></sampler></sensor></scene>"#;
+    let (s, w) = load_str(xml, "t.xml", std::env::temp_dir(), &[]).unwrap();
+    assert!(w.is_empty(), "{w:?}");
+    let expected = Camera::perspective(
+        Camera::look_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.0, 0.0), Vec3::Y).unwrap(),
+        30.0,
+        snell_render::camera::FovAxis::Y,
+        200,
+        100,
+    )
+    .unwrap()
+    .with_thin_lens(0.1, 4.0)
+    .unwrap();
+    assert_eq!(s.camera, expected);
+    assert_eq!((s.settings.spp, s.settings.seed), (9, 3));
+    // Mitsuba's default film and reconstruction filter.
+    let (s, _) = load_str(
+        &format!("<scene version=\"3.0.0\">{SENSOR}</scene>"),
+        "t.xml",
+        ".",
+        &[],
+    )
+    .unwrap();
+    assert_eq!((s.camera.width(), s.camera.height()), (768, 576));
+    assert_eq!(
+        s.settings.filter,
+        snell_render::filter::Filter::gaussian(0.5)
+    );
+    assert_eq!(s.integrator, Integrator::default());
+    // focal_length 50mm: the diagonal fov of a 36 × 24 mm film.
+    let (s, _) = load_str(
+        "<scene version=\"3.0.0\"><sensor type=\"perspective\"/></scene>",
+        "t.xml",
+        ".",
+        &[],
+    )
+    .unwrap();
+    let diag = 2.0 * (43.266_615f32 / 100.0).atan();
+    let aspect = 768.0f32 / 576.0;
+    let x_fov = 2.0 * ((diag / 2.0).tan() / (1.0 + 1.0 / (aspect * aspect)).sqrt()).atan();
+    assert!((s.camera.x_fov_deg() - x_fov.to_degrees()).abs() < 1e-3);
+}
+
+#[test]
+fn integrators() {
+    let s = load(
+        r#"<integrator type="path"><integer name="max_depth" value="7"/><integer name="rr_depth" value="3"/><boolean name="hide_emitters" value="true"/></integrator>"#,
+    );
+    assert_eq!(
+        s.integrator,
+        Integrator::Path {
+            max_depth: 7,
+            rr_depth: 3,
+            hide_emitters: true
+        }
+    );
+    let s =
+        load(r#"<integrator type="whitted"><integer name="max_depth" value="5"/></integrator>"#);
+    assert_eq!(s.integrator, Integrator::Whitted { max_depth: 5 });
+    let s = load(r#"<integrator type="direct"/>"#);
+    assert!(matches!(
+        s.integrator,
+        Integrator::Path { max_depth: 2, .. }
+    ));
+}
+
+fn first_material(s: &snell_render::scene::Scene) -> Material {
+    // The material of the shape at the origin, through a hit on it.
+    let ray =
+        snell_render::geometry::Ray::new(Vec3::new(0.0, 0.0, 10.0), Vec3::new(0.0, 0.0, -1.0));
+    let hit = s.intersect(&ray, f32::INFINITY).expect("hit");
+    s.material(&hit).clone()
+}
+
+#[test]
+fn named_media_and_metals() {
+    let s = load(r#"<shape type="sphere"><bsdf type="dielectric"/></shape>"#);
+    let Material::Dielectric(d) = first_material(&s) else {
+        panic!()
+    };
+    assert_eq!((d.int_ior, d.ext_ior), (1.5046, 1.00028)); // Mitsuba's defaults: bk7 in air
+    let s = load(
+        r#"<shape type="sphere"><bsdf type="dielectric"><string name="int_ior" value="water"/><float name="ext_ior" value="1.5"/><string name="fresnel" value="schlick2"/></bsdf></shape>"#,
+    );
+    let Material::Dielectric(d) = first_material(&s) else {
+        panic!()
+    };
+    assert_eq!(
+        (d.int_ior, d.ext_ior, d.fresnel),
+        (1.333, 1.5, snell_optics::FresnelModel::Schlick2)
+    );
+    let s = load(
+        r#"<shape type="sphere"><bsdf type="conductor"><string name="material" value="Au"/></bsdf></shape>"#,
+    );
+    let Material::Conductor(c) = first_material(&s) else {
+        panic!()
+    };
+    let (eta, k) = c.index.unwrap();
+    assert!(
+        close(eta, Vec3::new(0.143036, 0.375307, 1.44205))
+            && close(k, Vec3::new(3.983, 2.38556, 1.60336))
+    );
+    // Gold reflects red more than blue at normal incidence.
+    let r = c.reflectance(1.0);
+    assert!(r.x > 0.9 && r.z < 0.5, "{r}");
+    let s = load(
+        r#"<shape type="sphere"><bsdf type="twosided"><bsdf type="conductor"/></bsdf></shape>"#,
+    );
+    let Material::TwoSided(inner) = first_material(&s) else {
+        panic!()
+    };
+    assert!(matches!(*inner, Material::Conductor(ref c) if c.index.is_none()));
+}
+
+#[test]
+fn emitters() {
+    let s = load(
+        r#"<emitter type="point"><point name="position" x="1" y="2" z="3"/><rgb name="intensity" value="4"/></emitter>
+           <emitter type="directional"><transform name="to_world"><lookat origin="0,0,0" target="0,-1,0" up="0,0,1"/></transform></emitter>
+           <emitter type="constant"/>
+           <shape type="sphere"><emitter type="area"><rgb name="radiance" value="2, 3, 4"/></emitter></shape>"#,
+    );
+    let l = s.lights();
+    assert!(
+        matches!(l[0], Light::Point { position, intensity } if close(position, Vec3::new(1.0, 2.0, 3.0)) && intensity == Vec3::splat(4.0))
+    );
+    assert!(matches!(l[1], Light::Directional { direction, .. } if close(direction, -Vec3::Y)));
+    assert!(matches!(l[2], Light::Constant { radiance } if radiance == Vec3::ONE));
+    assert!(matches!(l[3], Light::Area { radiance, .. } if radiance == Vec3::new(2.0, 3.0, 4.0)));
+    // A shape that emits and names no bsdf is black, as in Mitsuba.
+    let Material::Diffuse(d) = first_material(&s) else {
+        panic!()
+    };
+    assert_eq!(d.reflectance.max_value(), 0.0);
+    // An environment map read from EXR.
+    let dir = std::env::temp_dir().join(format!("snell-scene-features-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut img = Image::new(8, 4);
+    for p in img.pixels.iter_mut() {
+        *p = Vec3::splat(0.5);
+    }
+    write_image(&dir.join("sky.exr"), &img, 0.0).unwrap();
+    let xml = format!(
+        "<scene version=\"3.0.0\">{SENSOR}<emitter type=\"envmap\"><string name=\"filename\" value=\"sky.exr\"/><float name=\"scale\" value=\"2\"/></emitter></scene>"
+    );
+    let (s, _) = load_str(&xml, "t.xml", &dir, &[]).unwrap();
+    let Light::EnvMap(m) = &s.lights()[0] else {
+        panic!()
+    };
+    assert!(close(
+        m.eval(Vec3::new(0.3, 0.5, -0.2).normalize()),
+        Vec3::ONE
+    ));
+}

@@ -1,0 +1,121 @@
+//! Agreement with Mitsuba 3: each example scene with a dielectric (and the mirror/metal box) is
+//! rendered by snell's path tracer at 128 × 128 and 64 spp and compared with Mitsuba 3's own render of
+//! the same XML file (`tests/references/`, made by `scripts/reference/render_references.py`):
+//!
+//! - the image mean (per channel) is within 1% of the high-sample Mitsuba reference;
+//! - snell's per-pixel RMSE against the reference is at most 1.25× the RMSE of an independent
+//!   Mitsuba render at the same sample count (seed 1): snell is as close to the answer as Mitsuba
+//!   itself is at equal samples, so there is no bias beyond noise.
+//!
+//! `underwater` has the camera inside a medium (water, n = 1.333): it checks the (η1/η2)² radiance
+//! scaling across the surface, in Mitsuba's convention.
+
+use snell_render::image_io::{Image, image_stats, read_exr_rgb, rmse};
+use std::path::PathBuf;
+
+const RES: u32 = 128;
+const SPP: u32 = 64;
+const SCENES: &[&str] = &[
+    "glass_sphere",
+    "glass_of_water",
+    "underwater",
+    "mirror_metal",
+    "gem",
+];
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn read(path: &std::path::Path) -> Image {
+    read_exr_rgb(path).unwrap_or_else(|e| panic!("reading {}: {e}", path.display()))
+}
+
+struct Figures {
+    scene: &'static str,
+    mean_snell: [f32; 3],
+    mean_ref: [f32; 3],
+    rmse_snell: f64,
+    rmse_mitsuba: f64,
+}
+
+impl Figures {
+    fn mean_error(&self) -> f32 {
+        (0..3)
+            .map(|c| (self.mean_snell[c] / self.mean_ref[c] - 1.0).abs())
+            .fold(0.0, f32::max)
+    }
+    fn ratio(&self) -> f64 {
+        self.rmse_snell / self.rmse_mitsuba
+    }
+}
+
+impl std::fmt::Display for Figures {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}: mean snell {:?} vs Mitsuba reference {:?} (worst channel {:+.2}%); RMSE snell {:.5} \
+             vs independent Mitsuba {:.5} at {SPP} spp (ratio {:.3})",
+            self.scene,
+            self.mean_snell,
+            self.mean_ref,
+            100.0 * self.mean_error(),
+            self.rmse_snell,
+            self.rmse_mitsuba,
+            self.ratio()
+        )
+    }
+}
+
+fn compare(scene: &'static str) -> Figures {
+    let refs = root().join("tests/references");
+    let reference = read(&refs.join(format!("{scene}_ref.exr")));
+    let independent = read(&refs.join(format!("{scene}_spp{SPP}_seed1.exr")));
+    let defines = [
+        ("res".to_string(), RES.to_string()),
+        ("spp".to_string(), SPP.to_string()),
+    ];
+    let (s, _) = snell_scene::load_file(root().join(format!("scenes/{scene}.xml")), &defines)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.integrator.name(), "path", "{scene}");
+    let settings = s.settings.clone();
+    let (film, stats) = s
+        .render(&settings)
+        .unwrap_or_else(|e| panic!("{scene}: {e}"));
+    assert_eq!(stats.nonfinite, 0, "{scene}: non-finite samples");
+    let image = film.full_image();
+    let (ms, bad) = image_stats(&image);
+    assert_eq!(bad, 0, "{scene}");
+    let (mr, _) = image_stats(&reference);
+    Figures {
+        scene,
+        mean_snell: ms.to_array(),
+        mean_ref: mr.to_array(),
+        rmse_snell: rmse(&image, &reference).unwrap(),
+        rmse_mitsuba: rmse(&independent, &reference).unwrap(),
+    }
+}
+
+#[test]
+fn example_scenes_agree_with_mitsuba3() {
+    let mut failures = Vec::new();
+    // `SNELL_MITSUBA_ONLY=a,b` restricts the run to some scenes (while debugging one).
+    let only = std::env::var("SNELL_MITSUBA_ONLY").ok();
+    for scene in SCENES {
+        if let Some(o) = &only
+            && !o.split(',').any(|s| s == *scene)
+        {
+            continue;
+        }
+        let f = compare(scene);
+        eprintln!("{f}");
+        if f.mean_error() > 0.01 || f.ratio() > 1.25 {
+            failures.push(f.to_string());
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "snell and Mitsuba 3 disagree:\n{}",
+        failures.join("\n")
+    );
+}

@@ -1,0 +1,151 @@
+//! Nothing panics on any input: mutated versions of every example scene (truncated, bytes deleted,
+//! duplicated or replaced, values swapped for hostile ones) give a scene or a `SceneError`, and every
+//! error has a location and a message. A deterministic, CI-sized companion of the cargo-fuzz target in
+//! `fuzz/`; inputs that once crashed the loader are kept at the end.
+
+use snell_scene::load_str;
+use std::path::PathBuf;
+
+fn scenes_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
+}
+
+/// SplitMix64: a small deterministic generator for the mutations.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+}
+
+const HOSTILE: &[&str] = &[
+    "",
+    "-1",
+    "0",
+    "1e39",
+    "-1e39",
+    "nan",
+    "inf",
+    "1.5x",
+    "$",
+    "$$x",
+    "$res$res",
+    "0, 0, 0",
+    "1,,2",
+    "1e-45",
+    "340282350000000000000000000000000000000",
+    "99999999999999999999",
+    "true",
+    "none",
+    "../../../../etc/passwd",
+    "/",
+    "meshes",
+    "meshes/lens.obj",
+    "meshes/gem.ply",
+    "\u{feff}",
+    "é",
+    "1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16",
+    "0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0",
+];
+
+fn check(xml: &str) {
+    let dir = scenes_dir();
+    if let Err(e) = load_str(xml, "mutated.xml", &dir, &[("res".into(), "8".into())]) {
+        let msg = e.to_string();
+        assert!(msg.starts_with("mutated.xml:"), "no location: {msg}");
+        assert!(e.location().line >= 1);
+    }
+}
+
+#[test]
+fn mutated_example_scenes_never_panic() {
+    let mut rng = Rng(0x5eed);
+    let mut files: Vec<PathBuf> = std::fs::read_dir(scenes_dir())
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "xml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 5);
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        let bytes = text.as_bytes();
+        for _ in 0..150 {
+            let mut b = bytes.to_vec();
+            for _ in 0..1 + rng.below(4) {
+                let i = rng.below(b.len());
+                match rng.below(5) {
+                    0 => b.truncate(i),
+                    1 => {
+                        let n = rng.below(32).min(b.len() - i.min(b.len()));
+                        b.drain(i..i + n);
+                    }
+                    2 => {
+                        let j = rng.below(b.len());
+                        let chunk: Vec<u8> = b[i.min(j)..i.max(j).min(i.min(j) + 64)].to_vec();
+                        let k = rng.below(b.len());
+                        b.splice(k..k, chunk);
+                    }
+                    3 => {
+                        if i < b.len() {
+                            let pool = b"<>/=\"' \n$&;#x0-1.e";
+                            b[i] = pool[rng.below(pool.len())];
+                        }
+                    }
+                    _ => {
+                        // Replace one attribute value with a hostile one.
+                        let s = String::from_utf8_lossy(&b).into_owned();
+                        let starts: Vec<usize> =
+                            s.match_indices("value=\"").map(|(k, _)| k + 7).collect();
+                        if let Some(&k) = starts.get(rng.below(starts.len())) {
+                            let end = s[k..].find('"').map_or(s.len(), |e| k + e);
+                            let v = HOSTILE[rng.below(HOSTILE.len())];
+                            b = format!("{}{}{}", &s[..k], v, &s[end..]).into_bytes();
+                        }
+                    }
+                }
+            }
+            check(&String::from_utf8_lossy(&b));
+        }
+    }
+}
+
+#[test]
+fn deep_nesting_and_entities_are_bounded() {
+    let deep = format!(
+        "<scene version=\"3.0.0\">{}{}</scene>",
+        "<shape type=\"sphere\">".repeat(500),
+        "</shape>".repeat(500)
+    );
+    check(&deep);
+    let laughs = r#"<?xml version="1.0"?>
+<!DOCTYPE scene [
+ <!ENTITY a "aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa">
+ <!ENTITY b "&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;">
+ <!ENTITY c "&b;&b;&b;&b;&b;&b;&b;&b;&b;&b;&b;&b;&b;&b;&b;&b;&b;&b;&b;&b;">
+ <!ENTITY d "&c;&c;&c;&c;&c;&c;&c;&c;&c;&c;&c;&c;&c;&c;&c;&c;&c;&c;&c;&c;">
+ <!ENTITY e "&d;&d;&d;&d;&d;&d;&d;&d;&d;&d;&d;&d;&d;&d;&d;&d;&d;&d;&d;&d;">
+]>
+<scene version="&e;"/>"#;
+    check(laughs);
+    let external = r#"<?xml version="1.0"?><!DOCTYPE scene [<!ENTITY x SYSTEM "/etc/passwd">]><scene version="3.0.0">&x;</scene>"#;
+    check(external);
+}
+
+/// Inputs that once made the loader panic (found by the fuzzer or by the test above), kept so they
+/// never come back.
+#[test]
+fn regressions() {
+    for xml in REGRESSIONS {
+        check(xml);
+    }
+}
+
+const REGRESSIONS: &[&str] = &[];
