@@ -11,7 +11,9 @@ pub fn reflectance<T: Real>(cos_theta_i: &[T], eta1: T, eta2: T, out: &mut [T]) 
     let eta = eta1 / eta2;
     if eta1 == eta2 {
         // Matched indices reflect nothing (and (27) would be 0/0 at grazing incidence).
-        out.iter_mut().zip(cos_theta_i).for_each(|(o, _)| *o = T::ZERO);
+        out.iter_mut()
+            .zip(cos_theta_i)
+            .for_each(|(o, _)| *o = T::ZERO);
         return;
     }
     for (o, &c) in out.iter_mut().zip(cos_theta_i) {

@@ -39,7 +39,10 @@ pub fn lookup(name: &str) -> Option<f64> {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum IndexError {
     /// Neither a number nor a known medium.
-    #[error("'{found}' is neither a number nor a known medium (known: {})", names())]
+    #[error(
+        "'{found}' is neither a number nor a known medium (known: {})",
+        names()
+    )]
     Unknown {
         /// What was given.
         found: String,
