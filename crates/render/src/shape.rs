@@ -580,6 +580,50 @@ impl Analytic {
         self.intersect_impl::<false>(ray, t_max).map(|h| h.t)
     }
 
+    /// The hit on a rectangle or disk at distance `t` and object-space point `p` (z = 0), or `None`
+    /// outside the shape; only the distance unless `FULL`.
+    #[inline]
+    fn planar_hit<const FULL: bool>(&self, t: f64, p: DVec3) -> Option<ObjectHit> {
+        if !FULL {
+            let inside = if self.kind == AnalyticKind::Rectangle {
+                p.x.abs() <= 1.0 && p.y.abs() <= 1.0
+            } else {
+                p.x * p.x + p.y * p.y <= 1.0
+            };
+            return inside.then_some(ObjectHit {
+                t,
+                p_obj: DVec3::ZERO,
+                n_obj: DVec3::ZERO,
+                uv: Vec2::ZERO,
+            });
+        }
+        let uv = if self.kind == AnalyticKind::Rectangle {
+            if p.x.abs() > 1.0 || p.y.abs() > 1.0 {
+                return None;
+            }
+            Vec2::new(((p.x + 1.0) * 0.5) as f32, ((p.y + 1.0) * 0.5) as f32)
+        } else {
+            let r2 = p.x * p.x + p.y * p.y;
+            if r2 > 1.0 {
+                return None;
+            }
+            let mut phi = p.y.atan2(p.x);
+            if phi < 0.0 {
+                phi += 2.0 * std::f64::consts::PI;
+            }
+            Vec2::new(
+                r2.sqrt() as f32,
+                (phi / (2.0 * std::f64::consts::PI)) as f32,
+            )
+        };
+        Some(ObjectHit {
+            t,
+            p_obj: p,
+            n_obj: DVec3::Z,
+            uv,
+        })
+    }
+
     #[inline]
     fn intersect_impl<const FULL: bool>(&self, ray: &Ray, t_max: f32) -> Option<ObjectHit> {
         let t_only = |t: f64| ObjectHit {
@@ -588,10 +632,32 @@ impl Analytic {
             n_obj: DVec3::ZERO,
             uv: Vec2::ZERO,
         };
-        let o = self.to_object.transform_point3(ray.o.as_dvec3());
-        let d = self.to_object.transform_vector3(ray.d.as_dvec3());
         // The sign test is exact in f64; the range test uses the f32 distance that is reported.
         let valid = |t: f64| t > 0.0 && (t as f32) < t_max;
+        if matches!(self.kind, AnalyticKind::Rectangle | AnalyticKind::Disk) {
+            // Planar shapes: the object-space z rows alone decide the distance, so transform those
+            // first and the x, y rows only for rays that reach the plane in range. Each coordinate is
+            // evaluated exactly as `DAffine3::transform_point3` / `transform_vector3` would.
+            let m = &self.to_object.matrix3;
+            let tr = self.to_object.translation;
+            let (ro, rd) = (ray.o.as_dvec3(), ray.d.as_dvec3());
+            let dz = m.x_axis.z * rd.x + m.y_axis.z * rd.y + m.z_axis.z * rd.z;
+            if dz == 0.0 {
+                return None;
+            }
+            let oz = m.x_axis.z * ro.x + m.y_axis.z * ro.y + m.z_axis.z * ro.z + tr.z;
+            let t = -oz / dz;
+            if !valid(t) {
+                return None;
+            }
+            let ox = m.x_axis.x * ro.x + m.y_axis.x * ro.y + m.z_axis.x * ro.z + tr.x;
+            let oy = m.x_axis.y * ro.x + m.y_axis.y * ro.y + m.z_axis.y * ro.z + tr.y;
+            let dx = m.x_axis.x * rd.x + m.y_axis.x * rd.y + m.z_axis.x * rd.z;
+            let dy = m.x_axis.y * rd.x + m.y_axis.y * rd.y + m.z_axis.y * rd.z;
+            return self.planar_hit::<FULL>(t, DVec3::new(ox + t * dx, oy + t * dy, 0.0));
+        }
+        let o = self.to_object.transform_point3(ray.o.as_dvec3());
+        let d = self.to_object.transform_vector3(ray.d.as_dvec3());
         match self.kind {
             AnalyticKind::Sphere => {
                 let a = d.length_squared();
@@ -640,49 +706,8 @@ impl Analytic {
                     ),
                 })
             }
-            AnalyticKind::Rectangle | AnalyticKind::Disk => {
-                if d.z == 0.0 {
-                    return None;
-                }
-                let t = -o.z / d.z;
-                if !valid(t) {
-                    return None;
-                }
-                let p = DVec3::new(o.x + t * d.x, o.y + t * d.y, 0.0);
-                if !FULL {
-                    let inside = if self.kind == AnalyticKind::Rectangle {
-                        p.x.abs() <= 1.0 && p.y.abs() <= 1.0
-                    } else {
-                        p.x * p.x + p.y * p.y <= 1.0
-                    };
-                    return inside.then(|| t_only(t));
-                }
-                let uv = if self.kind == AnalyticKind::Rectangle {
-                    if p.x.abs() > 1.0 || p.y.abs() > 1.0 {
-                        return None;
-                    }
-                    Vec2::new(((p.x + 1.0) * 0.5) as f32, ((p.y + 1.0) * 0.5) as f32)
-                } else {
-                    let r2 = p.x * p.x + p.y * p.y;
-                    if r2 > 1.0 {
-                        return None;
-                    }
-                    let mut phi = p.y.atan2(p.x);
-                    if phi < 0.0 {
-                        phi += 2.0 * std::f64::consts::PI;
-                    }
-                    Vec2::new(
-                        r2.sqrt() as f32,
-                        (phi / (2.0 * std::f64::consts::PI)) as f32,
-                    )
-                };
-                Some(ObjectHit {
-                    t,
-                    p_obj: p,
-                    n_obj: DVec3::Z,
-                    uv,
-                })
-            }
+            // Planar shapes returned above.
+            AnalyticKind::Rectangle | AnalyticKind::Disk => None,
             AnalyticKind::Cuboid => {
                 let (mut t0, mut t1) = (f64::NEG_INFINITY, f64::INFINITY);
                 let (mut a0, mut a1) = (0usize, 0usize);

@@ -25,7 +25,7 @@ pub const WIDTH: u32 = 640;
 /// Default resolution of the showcase.
 pub const HEIGHT: u32 = 480;
 /// Default samples per pixel of the showcase (chosen so a render takes well under a minute on 2 cores).
-pub const SPP: u32 = 160;
+pub const SPP: u32 = 144;
 
 /// The showcase at its default resolution and sample count.
 pub fn showcase() -> Result<Scene, RenderError> {
