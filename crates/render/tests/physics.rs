@@ -201,15 +201,21 @@ fn radiance_scales_by_eta_squared_across_a_boundary() {
 /// A glass slab (η = 1.5) at normal incidence in front of a radiance-1 emitter, black elsewhere:
 /// summed over interreflections it transmits (1 − R0)/(1 + R0) = 0.923.
 fn slab_scene(integrator: Integrator) -> Scene {
-    let mut b = SceneBuilder::new("slab");
-    let glass = b
-        .material(Material::Dielectric(Dielectric::new(1.5, 1.0)))
-        .unwrap();
+    in_front_of_emitter(
+        Material::Dielectric(Dielectric::new(1.5, 1.0)),
+        cuboid(Vec3::ZERO, Vec3::new(20.0, 20.0, 0.1)),
+        integrator,
+    )
+}
+
+/// `shape` of `material` between a camera at normal incidence and a radiance-1 emitter, black elsewhere.
+fn in_front_of_emitter(material: Material, shape: Shape, integrator: Integrator) -> Scene {
+    let mut b = SceneBuilder::new("transmission");
+    let m = b.material(material).unwrap();
     let black = b
         .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
         .unwrap();
-    b.shape(cuboid(Vec3::ZERO, Vec3::new(20.0, 20.0, 0.1)), glass)
-        .unwrap();
+    b.shape(shape, m).unwrap();
     b.emitter(
         rect(Vec3::new(0.0, 0.0, -3.0), Vec3::Z, 50.0),
         black,
@@ -455,29 +461,12 @@ fn thin_pane_transmits_like_a_slab() {
     let r = r0(1.5f32, 1.0);
     let expected = (1.0 - r) / (1.0 + r);
     for integrator in [PATH_DEEP, Integrator::whitted()] {
-        let mut b = SceneBuilder::new("pane");
-        let pane = b
-            .material(Material::ThinDielectric(ThinDielectric::new(1.5, 1.0)))
-            .unwrap();
-        let black = b
-            .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
-            .unwrap();
-        b.shape(rect(Vec3::ZERO, Vec3::Z, 20.0), pane).unwrap();
-        b.emitter(
-            rect(Vec3::new(0.0, 0.0, -3.0), Vec3::Z, 50.0),
-            black,
-            Color::ONE,
-        )
-        .unwrap();
-        b.camera(camera(
-            Vec3::new(0.0, 0.0, 5.0),
-            Vec3::ZERO,
-            Vec3::Y,
-            1.0,
-            16,
-        ));
-        b.integrator(integrator);
-        let m = mean(&render(&b.build().unwrap(), 256));
+        let scene = in_front_of_emitter(
+            Material::ThinDielectric(ThinDielectric::new(1.5, 1.0)),
+            rect(Vec3::ZERO, Vec3::Z, 20.0),
+            integrator,
+        );
+        let m = mean(&render(&scene, 256));
         for c in m.to_array() {
             assert!(
                 (c / expected - 1.0).abs() < 0.005,
