@@ -5,21 +5,15 @@ use glam::{Affine3A, Quat, Vec3};
 use snell_render::accel::Geometry;
 use snell_render::geometry::Ray;
 use snell_render::mesh::TriangleMesh;
+use snell_render::sampling::Pcg32;
 use snell_render::shape::Shape;
 
-/// SplitMix64: a small seeded generator, so the tests are reproducible.
-struct Rng(u64);
+/// Seeded test inputs from the renderer's general-purpose PCG32, so the tests are reproducible.
+struct Rng(Pcg32);
 
 impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
     fn f(&mut self) -> f32 {
-        (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32
+        self.0.next_f32()
     }
     fn range(&mut self, lo: f32, hi: f32) -> f32 {
         lo + (hi - lo) * self.f()
@@ -120,7 +114,7 @@ fn compare(geo: &Geometry, rays: &[Ray], rng: &mut Rng) -> f32 {
 
 #[test]
 fn random_triangle_soup_matches_brute_force() {
-    let mut rng = Rng(0x5EED_0001);
+    let mut rng = Rng(Pcg32::new(0x5EED_0001, 1));
     let mesh = soup(&mut rng, 10_000, 0.06);
     let geo = Geometry::new(vec![Shape::mesh(mesh, Affine3A::IDENTITY).unwrap()]).unwrap();
     assert_eq!(geo.primitive_count(), 10_000);
@@ -133,7 +127,7 @@ fn random_triangle_soup_matches_brute_force() {
 #[test]
 fn axis_aligned_rays_and_rays_from_inside_match_brute_force() {
     // Zero direction components exercise the slab test's 0·∞ handling; inside origins the stack.
-    let mut rng = Rng(0x5EED_0002);
+    let mut rng = Rng(Pcg32::new(0x5EED_0002, 1));
     let mesh = soup(&mut rng, 10_000, 0.05);
     let geo = Geometry::new(vec![Shape::mesh(mesh, Affine3A::IDENTITY).unwrap()]).unwrap();
     let axes = [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z];
@@ -149,7 +143,7 @@ fn axis_aligned_rays_and_rays_from_inside_match_brute_force() {
 
 #[test]
 fn meshes_and_analytic_shapes_share_one_bvh() {
-    let mut rng = Rng(0x5EED_0003);
+    let mut rng = Rng(Pcg32::new(0x5EED_0003, 1));
     let mut shapes = vec![
         Shape::mesh(
             TriangleMesh::icosphere(4),

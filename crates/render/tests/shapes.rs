@@ -8,20 +8,18 @@ use snell_render::RenderError;
 use snell_render::accel::Geometry;
 use snell_render::geometry::{Ray, SurfaceHit, spawn_ray, spawn_ray_to};
 use snell_render::mesh::TriangleMesh;
+use snell_render::sampling::Pcg32;
 use snell_render::shape::Shape;
 
-struct Rng(u64);
+/// Seeded test inputs from the renderer's general-purpose PCG32, so the tests are reproducible.
+struct Rng(Pcg32);
 
 impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+    fn next_u32(&mut self) -> u32 {
+        self.0.next_u32()
     }
     fn f(&mut self) -> f32 {
-        (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32
+        self.0.next_f32()
     }
     fn v3(&mut self) -> Vec3 {
         Vec3::new(self.f(), self.f(), self.f())
@@ -182,7 +180,7 @@ fn cuboid_hits_with_outward_normals() {
 
 #[test]
 fn flip_normals_reverses_the_outside() {
-    let mut rng = Rng(7);
+    let mut rng = Rng(Pcg32::new(7, 1));
     for flip in [false, true] {
         let shapes = [
             Shape::sphere(Vec3::ZERO, 1.0).unwrap(),
@@ -313,7 +311,7 @@ fn crofton_area(
 
 #[test]
 fn area_sampling_is_on_the_surface_and_uniform() {
-    let mut rng = Rng(11);
+    let mut rng = Rng(Pcg32::new(11, 1));
     let ellipsoid = Affine3A::from_scale_rotation_translation(
         Vec3::new(2.0, 0.5, 0.7),
         Quat::from_rotation_z(0.3),
@@ -432,7 +430,7 @@ fn area_sampling_is_on_the_surface_and_uniform() {
 
 #[test]
 fn spawned_rays_neither_self_intersect_nor_leak() {
-    let mut rng = Rng(13);
+    let mut rng = Rng(Pcg32::new(13, 1));
     let far = Vec3::new(1e3, -1e3, 1e3);
     for radius in [1e-3f32, 1e-1, 1.0, 10.0, 1e3] {
         let cube_xf = Affine3A::from_scale_rotation_translation(
@@ -536,7 +534,7 @@ fn thin_shell_of_two_spheres_is_resolved() {
         Shape::sphere(c, 1.0 - 1e-4).unwrap().flip_normals(true),
     ])
     .unwrap();
-    let mut rng = Rng(17);
+    let mut rng = Rng(Pcg32::new(17, 1));
     for _ in 0..2000 {
         let o = c + rng.unit() * 3.0;
         let mut ray = Ray::new(o, (c + rng.unit() * 0.5 - o).normalize());
@@ -673,8 +671,8 @@ element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0
     let mut garbage =
         b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000\nproperty float x\n"
             .to_vec();
-    let mut rng = Rng(19);
-    garbage.extend((0..500).map(|_| rng.next_u64() as u8));
+    let mut rng = Rng(Pcg32::new(19, 1));
+    garbage.extend((0..500).map(|_| rng.next_u32() as u8));
     bad.push(garbage);
     for (k, bytes) in bad.into_iter().enumerate() {
         let path = temp_path(&format!("bad{k}.ply"));
