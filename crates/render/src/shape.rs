@@ -366,6 +366,20 @@ impl Shape {
         self
     }
 
+    /// The centre and radius of a sphere whose transform is a similarity and whose normals point
+    /// outwards, else `None`. Lights use it to sample the cone of directions a sphere subtends.
+    pub fn as_sphere(&self) -> Option<(Vec3, f32)> {
+        match &self.kind {
+            Kind::Analytic(a) if a.kind == AnalyticKind::Sphere && a.similarity && !self.flip => {
+                Some((
+                    a.to_world.translation.as_vec3(),
+                    a.to_world.matrix3.x_axis.length() as f32,
+                ))
+            }
+            _ => None,
+        }
+    }
+
     /// Whether normals are flipped.
     pub fn normals_flipped(&self) -> bool {
         self.flip

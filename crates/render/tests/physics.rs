@@ -522,3 +522,52 @@ fn environment_map_lights_a_floor_like_its_closed_form() {
         );
     }
 }
+
+/// A spherical emitter (radius R, radiance L) whose centre is a height d above a Lambertian floor point
+/// gives it irradiance π L (R/d)², so the floor reads ρ L (R/d)². Sphere lights are sampled by the cone
+/// they subtend; the MIS weights of BSDF-sampled hits must use the same cone pdf for this to hold.
+#[test]
+fn sphere_light_direct_illumination_matches_closed_form() {
+    let (rho, l, r, d) = (0.5f32, 3.0f32, 0.5f32, 2.0f32);
+    let expected = rho * l * (r / d) * (r / d);
+    for integrator in [
+        Integrator::Path {
+            max_depth: 2,
+            rr_depth: 5,
+            hide_emitters: false,
+        },
+        Integrator::whitted(),
+    ] {
+        let mut b = SceneBuilder::new("sphere light");
+        let white = b
+            .material(Material::Diffuse(Diffuse::new(Color::splat(rho))))
+            .unwrap();
+        let black = b
+            .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
+            .unwrap();
+        b.shape(rect(Vec3::ZERO, Vec3::Y, 10.0), white).unwrap();
+        b.emitter(
+            Shape::sphere(Vec3::new(0.0, d, 0.0), r).unwrap(),
+            black,
+            Color::splat(l),
+        )
+        .unwrap();
+        // Looking down at the floor from beside the sphere, at a narrow field of view.
+        b.camera(camera(
+            Vec3::new(0.0, 1.0, 0.6),
+            Vec3::ZERO,
+            Vec3::Y,
+            0.5,
+            8,
+        ));
+        b.integrator(integrator);
+        let m = mean(&render(&b.build().unwrap(), 256));
+        for c in m.to_array() {
+            assert!(
+                (c / expected - 1.0).abs() < 0.01,
+                "{}: floor reads {c}, expected {expected} ± 1%",
+                integrator.name()
+            );
+        }
+    }
+}
