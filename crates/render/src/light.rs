@@ -309,7 +309,7 @@ impl SphereCone {
         let d2 = (c - p).as_dvec3().length_squared();
         let r2 = f64::from(r) * f64::from(r);
         // A small margin: points on the surface itself (its error bound) use area sampling.
-        if d2.is_nan() || d2 <= r2 * (1.0 + 1e-4) || !d2.is_finite() {
+        if !d2.is_finite() || d2 <= r2 * (1.0 + 1e-4) {
             return None;
         }
         let sin2_max = r2 / d2;
