@@ -10,7 +10,6 @@ use pyo3::types::PyBytes;
 use snell_render::driver::{self, RenderSettings};
 use snell_render::film::Film;
 use snell_render::image_io::{Image, write_image as write_image_file};
-use snell_render::integrator::Integrator;
 use snell_render::scene::Scene;
 use snell_render::{Color, RenderError};
 
@@ -117,38 +116,6 @@ fn load_scene_str(
     loaded(py.detach(|| snell_scene::load_str(xml, file, &base_dir, &d)))
 }
 
-/// The integrator after the overrides (the CLI's rules: switching keeps the path depth).
-fn integrator(
-    base: Integrator,
-    name: Option<&str>,
-    max_depth: Option<i32>,
-) -> PyResult<Integrator> {
-    let depth = match base {
-        Integrator::Whitted { max_depth } => max_depth as i32,
-        Integrator::Path { max_depth, .. } => max_depth,
-    };
-    let mut it = match name {
-        None => base,
-        Some(n) if n == base.name() => base,
-        Some("whitted") => Integrator::whitted(),
-        Some("path") => Integrator::default().with_max_depth(depth),
-        Some(other) => {
-            return Err(PyValueError::new_err(format!(
-                "unknown integrator '{other}': expected 'whitted' or 'path'"
-            )));
-        }
-    };
-    if let Some(d) = max_depth {
-        if d < -1 || d == 0 {
-            return Err(PyValueError::new_err(format!(
-                "max_depth: {d}; expected -1 (unbounded) or a depth ≥ 1"
-            )));
-        }
-        it = it.with_max_depth(d);
-    }
-    Ok(it)
-}
-
 /// Renders the film of `settings` (with the integrator overrides) with the GIL released.
 #[allow(clippy::too_many_arguments)]
 fn render_film(
@@ -164,7 +131,10 @@ fn render_film(
     progress: bool,
 ) -> PyResult<Film> {
     let scene = &scene.scene;
-    let it = integrator(scene.integrator, integrator_name, max_depth)?;
+    let it = scene
+        .integrator
+        .with_overrides(integrator_name, max_depth)
+        .map_err(render_error)?;
     let mut settings = RenderSettings {
         seed,
         crop,

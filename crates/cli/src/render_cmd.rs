@@ -8,7 +8,6 @@ use snell_render::RenderError;
 use snell_render::driver::RenderSettings;
 use snell_render::film::Film;
 use snell_render::image_io::write_image;
-use snell_render::integrator::Integrator;
 use snell_render::scene::Scene;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -159,29 +158,15 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.png", scene.name)));
     check_output(&output)?;
-    if let Some(name) = args.integrator {
-        let depth = match scene.integrator {
-            Integrator::Whitted { max_depth } => max_depth as i32,
-            Integrator::Path { max_depth, .. } => max_depth,
-        };
-        scene.integrator = match name {
-            IntegratorName::Whitted if scene.integrator.name() != "whitted" => {
-                Integrator::whitted()
-            }
-            IntegratorName::Path if scene.integrator.name() != "path" => {
-                Integrator::default().with_max_depth(depth)
-            }
-            _ => scene.integrator,
-        };
-    }
-    if let Some(d) = args.max_depth {
-        if d < -1 || d == 0 {
-            bail!(BadInput(format!(
-                "--max-depth: {d}; expected -1 (unbounded) or a depth ≥ 1"
-            )));
-        }
-        scene.integrator = scene.integrator.with_max_depth(d);
-    }
+    let name = args.integrator.map(|n| match n {
+        IntegratorName::Whitted => "whitted",
+        IntegratorName::Path => "path",
+    });
+    // clap has already checked the name, so only --max-depth can be refused here.
+    scene.integrator = scene
+        .integrator
+        .with_overrides(name, args.max_depth)
+        .map_err(|e| BadInput(format!("--max-depth: {e}")))?;
     let mut settings = RenderSettings {
         seed: args.seed.unwrap_or(scene.settings.seed),
         crop: args.crop,

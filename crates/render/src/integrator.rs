@@ -4,6 +4,7 @@ mod path;
 mod whitted;
 
 use crate::Color;
+use crate::error::RenderError;
 use crate::geometry::Ray;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
@@ -71,6 +72,40 @@ impl Integrator {
                 hide_emitters,
             },
         }
+    }
+
+    /// The integrator after a user's overrides (the CLI's `--integrator`/`--max-depth`, Python's
+    /// `integrator=`/`max_depth=`): naming the other integrator switches to it with its defaults, keeping
+    /// the path depth when switching to `path`; `max_depth` must be −1 (unbounded) or ≥ 1.
+    pub fn with_overrides(
+        self,
+        name: Option<&str>,
+        max_depth: Option<i32>,
+    ) -> Result<Self, RenderError> {
+        let depth = match self {
+            Integrator::Whitted { max_depth } => max_depth as i32,
+            Integrator::Path { max_depth, .. } => max_depth,
+        };
+        let mut it = match name {
+            None => self,
+            Some(n) if n == self.name() => self,
+            Some("whitted") => Integrator::whitted(),
+            Some("path") => Integrator::default().with_max_depth(depth),
+            Some(other) => {
+                return Err(RenderError::invalid("integrator", other, "whitted or path"));
+            }
+        };
+        if let Some(d) = max_depth {
+            if d < -1 || d == 0 {
+                return Err(RenderError::invalid(
+                    "max_depth",
+                    d,
+                    "-1 (unbounded) or a depth ≥ 1",
+                ));
+            }
+            it = it.with_max_depth(d);
+        }
+        Ok(it)
     }
 
     /// Estimates the radiance arriving along `ray` (at most `t_max` long), counting traced rays in `rays`.

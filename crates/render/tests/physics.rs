@@ -410,7 +410,19 @@ fn roulette_is_not_skewed_by_radiance_scaling() {
 #[test]
 fn area_light_direct_illumination_matches_closed_form() {
     let (rho, l, r, h) = (0.5f32, 2.0f32, 1.0f32, 2.0f32);
-    let expected = rho * l * r * r / (h * h + r * r);
+    let disk = Shape::disk(Affine3A::from_scale_rotation_translation(
+        Vec3::new(r, r, 1.0),
+        Quat::from_rotation_arc(Vec3::Z, -Vec3::Y),
+        Vec3::new(0.0, h, 0.0),
+    ))
+    .unwrap();
+    let cam = camera(Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, Vec3::Z, 0.5, 8);
+    assert_floor_under_emitter_reads(rho, disk, l, cam, rho * l * r * r / (h * h + r * r));
+}
+
+/// A floor of albedo `rho`, lit only by `emitter` of radiance `l` and seen through `cam`, reads
+/// `expected` ± 1% with direct-only path tracing (max_depth 2) and with Whitted.
+fn assert_floor_under_emitter_reads(rho: f32, emitter: Shape, l: f32, cam: Camera, expected: f32) {
     for integrator in [
         Integrator::Path {
             max_depth: 2,
@@ -419,7 +431,7 @@ fn area_light_direct_illumination_matches_closed_form() {
         },
         Integrator::whitted(),
     ] {
-        let mut b = SceneBuilder::new("disk light");
+        let mut b = SceneBuilder::new("floor under an emitter");
         let white = b
             .material(Material::Diffuse(Diffuse::new(Color::splat(rho))))
             .unwrap();
@@ -427,20 +439,8 @@ fn area_light_direct_illumination_matches_closed_form() {
             .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
             .unwrap();
         b.shape(rect(Vec3::ZERO, Vec3::Y, 10.0), white).unwrap();
-        let disk = Shape::disk(Affine3A::from_scale_rotation_translation(
-            Vec3::new(r, r, 1.0),
-            Quat::from_rotation_arc(Vec3::Z, -Vec3::Y),
-            Vec3::new(0.0, h, 0.0),
-        ))
-        .unwrap();
-        b.emitter(disk, black, Color::splat(l)).unwrap();
-        b.camera(camera(
-            Vec3::new(0.0, 1.0, 0.0),
-            Vec3::ZERO,
-            Vec3::Z,
-            0.5,
-            8,
-        ));
+        b.emitter(emitter.clone(), black, Color::splat(l)).unwrap();
+        b.camera(cam.clone());
         b.integrator(integrator);
         let m = mean(&render(&b.build().unwrap(), 256));
         for c in m.to_array() {
@@ -529,45 +529,8 @@ fn environment_map_lights_a_floor_like_its_closed_form() {
 #[test]
 fn sphere_light_direct_illumination_matches_closed_form() {
     let (rho, l, r, d) = (0.5f32, 3.0f32, 0.5f32, 2.0f32);
-    let expected = rho * l * (r / d) * (r / d);
-    for integrator in [
-        Integrator::Path {
-            max_depth: 2,
-            rr_depth: 5,
-            hide_emitters: false,
-        },
-        Integrator::whitted(),
-    ] {
-        let mut b = SceneBuilder::new("sphere light");
-        let white = b
-            .material(Material::Diffuse(Diffuse::new(Color::splat(rho))))
-            .unwrap();
-        let black = b
-            .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
-            .unwrap();
-        b.shape(rect(Vec3::ZERO, Vec3::Y, 10.0), white).unwrap();
-        b.emitter(
-            Shape::sphere(Vec3::new(0.0, d, 0.0), r).unwrap(),
-            black,
-            Color::splat(l),
-        )
-        .unwrap();
-        // Looking down at the floor from beside the sphere, at a narrow field of view.
-        b.camera(camera(
-            Vec3::new(0.0, 1.0, 0.6),
-            Vec3::ZERO,
-            Vec3::Y,
-            0.5,
-            8,
-        ));
-        b.integrator(integrator);
-        let m = mean(&render(&b.build().unwrap(), 256));
-        for c in m.to_array() {
-            assert!(
-                (c / expected - 1.0).abs() < 0.01,
-                "{}: floor reads {c}, expected {expected} ± 1%",
-                integrator.name()
-            );
-        }
-    }
+    let sphere = Shape::sphere(Vec3::new(0.0, d, 0.0), r).unwrap();
+    // Looking down at the floor from beside the sphere, at a narrow field of view.
+    let cam = camera(Vec3::new(0.0, 1.0, 0.6), Vec3::ZERO, Vec3::Y, 0.5, 8);
+    assert_floor_under_emitter_reads(rho, sphere, l, cam, rho * l * (r / d) * (r / d));
 }
