@@ -7,9 +7,11 @@ use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
-use snell_render::driver::{self, RenderSettings};
+use snell_render::core::image::Image;
 use snell_render::film::Film;
-use snell_render::image_io::{Image, write_image as write_image_file};
+use snell_render::integrator::IntegratorKind;
+use snell_render::io::write_image as write_image_file;
+use snell_render::render::{Overrides, RenderJob};
 use snell_render::scene::Scene;
 use snell_render::{Color, RenderError};
 
@@ -130,27 +132,24 @@ fn render_film(
     samples: Option<(u32, u32)>,
     progress: bool,
 ) -> PyResult<Film> {
-    let scene = &scene.scene;
-    let it = scene
-        .integrator
-        .with_overrides(integrator_name, max_depth)
+    let kind = integrator_name
+        .map(str::parse::<IntegratorKind>)
+        .transpose()
         .map_err(render_error)?;
-    let mut settings = RenderSettings {
-        seed,
+    let overrides = Overrides {
+        integrator: kind,
+        max_depth,
+        spp,
+        seed: Some(seed),
         crop,
         samples: samples.map(|(a, b)| a..b),
         threads,
-        progress,
-        ..scene.settings.clone()
+        progress: Some(progress),
     };
-    if let Some(spp) = spp {
-        settings.spp = spp;
-    }
-    let result = py.detach(|| {
-        driver::render(&scene.camera, &settings, |ray, t_max, sampler, rays| {
-            it.radiance(scene, ray, t_max, sampler, rays)
-        })
-    });
+    let job = RenderJob::new(&scene.scene)
+        .overrides(&overrides)
+        .map_err(render_error)?;
+    let result = py.detach(|| job.run());
     Ok(result.map_err(render_error)?.0)
 }
 

@@ -5,9 +5,10 @@ use crate::BadInput;
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use snell_render::RenderError;
-use snell_render::driver::RenderSettings;
 use snell_render::film::Film;
-use snell_render::image_io::write_image;
+use snell_render::integrator::IntegratorKind;
+use snell_render::io::write_image;
+use snell_render::render::{Overrides, RenderJob};
 use snell_render::scene::Scene;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -34,7 +35,7 @@ pub struct RenderArgs {
     #[arg(long, value_enum)]
     pub integrator: Option<IntegratorName>,
     /// Samples per pixel (default: the scene's).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(snell_render::driver::MAX_SPP)))]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(snell_render::render::MAX_SPP)))]
     pub spp: Option<u32>,
     /// Maximum path depth (Mitsuba's convention: −1 unbounded, 1 emitters seen directly only).
     #[arg(long, allow_hyphen_values = true)]
@@ -152,47 +153,44 @@ fn write_film(film: &Film, path: &Path, exposure: f32) -> Result<()> {
 
 /// Runs `snell render`.
 pub fn run(args: &RenderArgs) -> Result<()> {
-    let mut scene = load_scene(args.scene.as_deref(), &args.define)?;
+    let scene = load_scene(args.scene.as_deref(), &args.define)?;
     let output = args
         .output
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.png", scene.name)));
     check_output(&output)?;
-    let name = args.integrator.map(|n| match n {
-        IntegratorName::Whitted => "whitted",
-        IntegratorName::Path => "path",
-    });
-    // clap has already checked the name, so only --max-depth can be refused here.
-    scene.integrator = scene
-        .integrator
-        .with_overrides(name, args.max_depth)
-        .map_err(|e| BadInput(format!("--max-depth: {e}")))?;
-    let mut settings = RenderSettings {
-        seed: args.seed.unwrap_or(scene.settings.seed),
+    let overrides = Overrides {
+        integrator: args.integrator.map(|n| match n {
+            IntegratorName::Whitted => IntegratorKind::Whitted,
+            IntegratorName::Path => IntegratorKind::Path,
+        }),
+        max_depth: args.max_depth,
+        spp: args.spp,
+        seed: args.seed,
         crop: args.crop,
         samples: args.samples.clone(),
         threads: args.threads.map(usize::from),
-        progress: true,
-        ..scene.settings.clone()
+        progress: Some(true),
     };
-    if let Some(spp) = args.spp {
-        settings.spp = spp;
-    }
+    // clap has already checked the integrator's name, so only --max-depth can be refused here.
+    let job = RenderJob::new(&scene)
+        .overrides(&overrides)
+        .map_err(|e| BadInput(format!("--max-depth: {e}")))?;
     for w in &scene.warnings {
         eprintln!("warning: {w}");
     }
-    let (film, stats) = scene.render(&settings).map_err(bad_input)?;
+    let (film, stats) = job.run().map_err(bad_input)?;
     write_film(&film, &output, args.exposure)?;
     println!(
         "wrote {} ({}x{}, {} spp, {}): {stats}",
         output.display(),
         film.crop_size().0,
         film.crop_size().1,
-        settings
+        job.settings
             .samples
             .as_ref()
-            .map_or(settings.spp, |r| r.end - r.start),
-        scene.integrator.name(),
+            .map_or(job.settings.spp, |r| r.end - r.start),
+        job.integrator.name(),
     );
     if stats.nonfinite > 0 {
         eprintln!(

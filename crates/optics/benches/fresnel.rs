@@ -27,6 +27,7 @@ use std::time::{Duration, Instant};
 use criterion::{Criterion, Throughput};
 use glam::{DVec3, Vec3};
 use snell_optics::{Interface, Real, Vector, batch};
+use snell_render::sampling::Pcg32;
 
 /// Inputs per iteration: small enough for L1 (4096 × 32 bytes in f64 with vectors), large enough that a
 /// branch predictor cannot learn the sequence.
@@ -35,41 +36,25 @@ const N: usize = 4096;
 /// The index pairs of the mix, both directions, so that TIR (η1 > η2 past θc) is part of it.
 const PAIRS: [(f64, f64); 4] = [(1.0, 1.33), (1.0, 1.5), (1.33, 1.0), (1.5, 1.0)];
 
-/// SplitMix64: a small deterministic generator, so every run measures the same inputs.
-struct Rng(u64);
+/// The project's one generator (snell-render's PCG32), so every run measures the same inputs.
+struct Rng(Pcg32);
 
 impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+    fn new(seed: u64) -> Rng {
+        Rng(Pcg32::new(seed, 0))
     }
 
-    /// Uniform in [0, 1).
     fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+        self.0.next_f64()
     }
 
-    /// Uniform in [0, n).
     fn below(&mut self, n: usize) -> usize {
-        (self.next_f64() * n as f64) as usize
+        self.0.below(n)
     }
 
-    /// A uniformly distributed unit vector.
+    /// A uniformly distributed unit vector (in f64, for the f64 benches).
     fn unit_vector(&mut self) -> DVec3 {
-        loop {
-            let v = DVec3::new(
-                2.0 * self.next_f64() - 1.0,
-                2.0 * self.next_f64() - 1.0,
-                2.0 * self.next_f64() - 1.0,
-            );
-            let l2 = v.length_squared();
-            if l2 > 1e-6 && l2 <= 1.0 {
-                return v / l2.sqrt();
-            }
-        }
+        self.0.unit_vector().as_dvec3().normalize()
     }
 }
 
@@ -85,7 +70,7 @@ struct Hit<T, V> {
 
 /// N hits, N/4 per index pair, at uniformly random angles in [0°, 90°), shuffled.
 fn hits_f64() -> Vec<Hit<f64, DVec3>> {
-    let mut rng = Rng(0x5eed_2006);
+    let mut rng = Rng::new(0x5eed_2006);
     let mut hits: Vec<Hit<f64, DVec3>> = (0..N)
         .map(|k| {
             let (eta1, eta2) = PAIRS[k % PAIRS.len()];
@@ -130,7 +115,7 @@ const ORDERS: usize = 4;
 
 /// `hits` and ORDERS − 1 further shuffles of it: the same inputs in different orders.
 fn shuffles<T: Copy>(hits: Vec<T>) -> Vec<Vec<T>> {
-    let mut rng = Rng(0x0_2de5);
+    let mut rng = Rng::new(0x0_2de5);
     let mut orders = vec![hits];
     while orders.len() < ORDERS {
         let mut next = orders[0].clone();
@@ -144,7 +129,7 @@ fn shuffles<T: Copy>(hits: Vec<T>) -> Vec<Vec<T>> {
 
 /// N values of cos θi at uniformly random angles in [0°, 90°).
 fn cosines<T: Real>() -> Vec<T> {
-    let mut rng = Rng(0xc05_2006);
+    let mut rng = Rng::new(0xc05_2006);
     (0..N)
         .map(|_| T::from_f64((rng.next_f64() * std::f64::consts::FRAC_PI_2).cos()))
         .collect()
@@ -282,7 +267,7 @@ fn divider_passes<'a, T: Real>(
 }
 
 fn operands<T: Real>(seed: u64) -> Vec<T> {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     (0..N)
         .map(|_| T::from_f64(0.5 + 1.5 * rng.next_f64()))
         .collect()

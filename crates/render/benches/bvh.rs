@@ -9,34 +9,14 @@ use std::time::{Duration, Instant};
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Affine3A, Vec3};
 use snell_render::accel::Geometry;
-use snell_render::bvh::Bvh;
-use snell_render::geometry::{Aabb, Ray};
-use snell_render::mesh::TriangleMesh;
+use snell_render::accel::bvh::Bvh;
+use snell_render::core::{Aabb, Ray};
+use snell_render::sampling::Pcg32;
 use snell_render::shape::Shape;
+use snell_render::shape::TriangleMesh;
 
 const SUBDIVISIONS: u32 = 8; // 20 · 4⁸ = 1,310,720 triangles
 const RAYS: usize = 1 << 16;
-
-struct Rng(u64);
-
-impl Rng {
-    fn f(&mut self) -> f32 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn unit(&mut self) -> Vec3 {
-        loop {
-            let v = Vec3::new(self.f(), self.f(), self.f()) * 2.0 - 1.0;
-            let l = v.length_squared();
-            if l > 1e-4 && l <= 1.0 {
-                return v / l.sqrt();
-            }
-        }
-    }
-}
 
 /// A slightly bumpy icosphere, so the mesh is not trivially a sphere.
 fn mesh() -> TriangleMesh {
@@ -67,11 +47,11 @@ fn primary_rays(n_side: usize) -> Vec<Ray> {
 }
 
 fn incoherent_rays(n: usize) -> Vec<Ray> {
-    let mut rng = Rng(42);
+    let mut rng = Pcg32::new(42, 0);
     (0..n)
         .map(|_| {
-            let o = rng.unit() * 3.0;
-            let target = rng.unit() * rng.f().cbrt();
+            let o = rng.unit_vector() * 3.0;
+            let target = rng.unit_vector() * rng.next_f32().cbrt();
             Ray::new(o, (target - o).normalize())
         })
         .collect()

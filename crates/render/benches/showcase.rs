@@ -3,7 +3,7 @@
 //!     cargo bench -p snell-render --bench showcase
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use snell_render::driver::RenderSettings;
+use snell_render::render::{RenderJob, RenderSettings};
 use snell_render::showcase::showcase_with;
 use std::hint::black_box;
 use std::time::Duration;
@@ -25,7 +25,13 @@ fn showcase(c: &mut Criterion) {
             ..scene.settings.clone()
         };
         group.bench_function(format!("{threads}_threads"), |b| {
-            b.iter(|| black_box(scene.render(&settings).expect("render")))
+            b.iter(|| {
+                black_box(
+                    RenderJob::with_settings(&scene, (settings).clone())
+                        .run()
+                        .expect("render"),
+                )
+            })
         });
     }
     group.finish();

@@ -3,8 +3,8 @@
 //!
 //!     cargo run --release -p snell-render --example showcase_noise [SPP [DIFF.png [MAX_DEPTH]]]
 
-use snell_render::driver::RenderSettings;
-use snell_render::image_io::linear_to_srgb;
+use snell_render::core::image::linear_to_srgb;
+use snell_render::render::{RenderJob, RenderSettings};
 use snell_render::showcase::showcase;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -23,7 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             seed,
             ..scene.settings.clone()
         };
-        let (film, stats) = scene.render(&s)?;
+        let (film, stats) = RenderJob::with_settings(&scene, (s).clone()).run()?;
         println!("seed {seed}: {stats}");
         images.push(film.full_image());
     }
@@ -45,7 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             *d = d.powf(2.2);
         }
-        snell_render::image_io::write_image(std::path::Path::new(&path), &diff, 0.0)?;
+        snell_render::io::write_image(std::path::Path::new(&path), &diff, 0.0)?;
     }
     println!("{spp} spp: RMSE between seeds 0 and 1 = {rmse:.4} (sRGB [0, 1] units)");
     Ok(())

@@ -32,7 +32,7 @@
 use glam::{Affine3A, Vec2, Vec3, Vec3A};
 
 use crate::RenderError;
-use crate::geometry::Ray;
+use crate::core::Ray;
 use crate::sampling::uniform_disk_concentric;
 
 /// The largest image side accepted, in pixels (2¹⁵).

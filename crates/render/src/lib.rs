@@ -1,29 +1,34 @@
 //! # snell-render
 //!
 //! A multithreaded ray tracer built on [`snell_optics`]: shapes and triangle meshes under a BVH, a
-//! perspective or thin-lens camera, diffuse, mirror, conductor and dielectric materials, point, area,
+//! perspective or thin-lens camera, diffuse, mirror, conductor and dielectric BSDFs, point, area,
 //! directional and environment lights, and two integrators: `whitted` (the deterministic reflect/refract
-//! tree the paper assumes) and `path` (an unbiased path tracer with next-event estimation and MIS).
+//! tree the paper assumes) and `path` (an unbiased path tracer with next-event estimation and MIS), both
+//! through one local-frame BSDF interface.
 //!
 //! Every reflection, refraction and Fresnel weight comes from `snell_optics` through its per-hit
 //! [`snell_optics::Interface`]. This crate knows nothing of scene file formats: scenes are built with its
 //! API (see `crates/scene` for Mitsuba XML).
+//!
+//! Layout, one folder per concept (interface in `mod.rs`, one implementation a file): [`core`],
+//! [`sampling`], [`shape`], [`accel`], [`bsdf`], [`texture`], [`light`], [`camera`], [`integrator`],
+//! [`film`], [`scene`], and [`render`], the one entry point. File and image I/O ([`io`]) and the
+//! progress bar are behind the default `io` and `progress` features, threads behind `parallel`, so
+//! `cargo build --no-default-features --target wasm32-unknown-unknown` builds the core.
 
 #![warn(missing_docs)]
 
 pub mod accel;
-pub mod bvh;
+pub mod bsdf;
 pub mod camera;
-pub mod driver;
+pub mod core;
 pub mod error;
 pub mod film;
-pub mod filter;
-pub mod geometry;
-pub mod image_io;
 pub mod integrator;
+#[cfg(feature = "io")]
+pub mod io;
 pub mod light;
-pub mod material;
-pub mod mesh;
+pub mod render;
 pub mod sampling;
 pub mod scene;
 pub mod shape;

@@ -1,16 +1,16 @@
 //! A scene: shapes under a BVH, their materials and emission, lights, a camera and the integrator.
-//! Built with [`SceneBuilder`]; this crate reads no scene files (see `crates/scene`).
+//! Built with [`SceneBuilder`]; this crate reads no scene files (see `crates/scene`). Rendered through
+//! [`crate::render::RenderJob`].
 
 use crate::Color;
 use crate::accel::Geometry;
+use crate::bsdf::Bsdf;
 use crate::camera::Camera;
-use crate::driver::{self, RenderSettings, RenderStats};
+use crate::core::{Ray, SurfaceHit};
 use crate::error::RenderError;
-use crate::film::Film;
-use crate::geometry::{Ray, SurfaceHit};
 use crate::integrator::Integrator;
 use crate::light::Light;
-use crate::material::Material;
+use crate::render::RenderSettings;
 use crate::shape::Shape;
 
 /// A scene ready to render.
@@ -19,7 +19,7 @@ pub struct Scene {
     /// Name, used for the default output file `<name>.png`.
     pub name: String,
     geometry: Geometry,
-    materials: Vec<Material>,
+    materials: Vec<Bsdf>,
     shape_material: Vec<u32>,
     shape_light: Vec<Option<u32>>,
     lights: Vec<Light>,
@@ -39,7 +39,7 @@ pub struct Scene {
 pub struct SceneBuilder {
     name: String,
     shapes: Vec<Shape>,
-    materials: Vec<Material>,
+    materials: Vec<Bsdf>,
     shape_material: Vec<u32>,
     shape_light: Vec<Option<u32>>,
     lights: Vec<Light>,
@@ -64,8 +64,8 @@ impl SceneBuilder {
         }
     }
 
-    /// Adds a material, returning its id.
-    pub fn material(&mut self, m: Material) -> Result<u32, RenderError> {
+    /// Adds a material (a BSDF), returning its id.
+    pub fn material(&mut self, m: Bsdf) -> Result<u32, RenderError> {
         validate_material(&m)?;
         self.materials.push(m);
         Ok(self.materials.len() as u32 - 1)
@@ -230,10 +230,10 @@ fn check_ior(what: &str, v: f32) -> Result<(), RenderError> {
     }
 }
 
-fn validate_material(m: &Material) -> Result<(), RenderError> {
+fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
     match m {
-        Material::Diffuse(_) => Ok(()),
-        Material::Conductor(c) => {
+        Bsdf::Diffuse(_) => Ok(()),
+        Bsdf::Conductor(c) => {
             if let Some((eta, k)) = c.index {
                 check_color("conductor eta", eta)?;
                 check_color("conductor k", k)?;
@@ -247,17 +247,20 @@ fn validate_material(m: &Material) -> Result<(), RenderError> {
             }
             check_color("specular_reflectance", c.specular_reflectance)
         }
-        Material::Dielectric(d) => {
+        Bsdf::Dielectric(d) => {
             check_ior("int_ior", d.int_ior)?;
             check_ior("ext_ior", d.ext_ior)?;
             check_color("specular_reflectance", d.specular_reflectance)?;
             check_color("specular_transmittance", d.specular_transmittance)
         }
-        Material::ThinDielectric(d) => {
+        Bsdf::ThinDielectric(d) => {
             check_ior("int_ior", d.int_ior)?;
             check_ior("ext_ior", d.ext_ior)
         }
-        Material::TwoSided(inner) => validate_material(inner),
+        Bsdf::TwoSided(t) => {
+            validate_material(&t.front)?;
+            validate_material(&t.back)
+        }
     }
 }
 
@@ -279,9 +282,9 @@ impl Scene {
         &self.geometry
     }
 
-    /// The material of the shape that was hit.
+    /// The BSDF of the shape that was hit.
     #[inline]
-    pub fn material(&self, hit: &SurfaceHit) -> &Material {
+    pub fn bsdf(&self, hit: &SurfaceHit) -> &Bsdf {
         &self.materials[self.shape_material[hit.shape as usize] as usize]
     }
 
@@ -299,12 +302,5 @@ impl Scene {
     /// The environment lights (constant, envmap) an escaping ray sees.
     pub fn environment(&self) -> impl Iterator<Item = &Light> {
         self.environment.iter().map(|&i| &self.lights[i as usize])
-    }
-
-    /// Renders with the scene's integrator and the given settings.
-    pub fn render(&self, settings: &RenderSettings) -> Result<(Film, RenderStats), RenderError> {
-        driver::render(&self.camera, settings, |ray, t_max, sampler, rays| {
-            self.integrator.radiance(self, ray, t_max, sampler, rays)
-        })
     }
 }

@@ -8,12 +8,12 @@
 //! The scene is built in code: it reads no file, so it renders from any directory.
 
 use crate::Color;
+use crate::bsdf::{Bsdf, Conductor, Dielectric, Diffuse};
 use crate::camera::{Camera, FovAxis};
-use crate::driver::RenderSettings;
 use crate::error::RenderError;
-use crate::filter::Filter;
+use crate::film::Filter;
 use crate::integrator::Integrator;
-use crate::material::{Conductor, Dielectric, Diffuse, Material};
+use crate::render::RenderSettings;
 use crate::scene::{Scene, SceneBuilder};
 use crate::shape::Shape;
 use crate::texture::Texture;
@@ -40,25 +40,21 @@ pub const GOLD_K: Color = Color::new(3.983_16, 2.385_721, 1.603_215);
 /// The showcase at another resolution.
 pub fn showcase_with(width: u32, height: u32) -> Result<Scene, RenderError> {
     let mut b = SceneBuilder::new("snell");
-    let white = b.material(Material::Diffuse(Diffuse::new(Color::splat(0.55))))?;
-    let red = b.material(Material::Diffuse(Diffuse::new(Color::new(
-        0.63, 0.065, 0.05,
-    ))))?;
-    let green = b.material(Material::Diffuse(Diffuse::new(Color::new(
-        0.14, 0.45, 0.091,
-    ))))?;
-    let floor = b.material(Material::Diffuse(Diffuse {
+    let white = b.material(Bsdf::Diffuse(Diffuse::new(Color::splat(0.55))))?;
+    let red = b.material(Bsdf::Diffuse(Diffuse::new(Color::new(0.63, 0.065, 0.05))))?;
+    let green = b.material(Bsdf::Diffuse(Diffuse::new(Color::new(0.14, 0.45, 0.091))))?;
+    let floor = b.material(Bsdf::Diffuse(Diffuse {
         reflectance: Texture::Checkerboard {
             color0: Color::splat(0.75),
             color1: Color::splat(0.12),
             to_uv: Affine2::from_scale(Vec2::splat(5.0)),
         },
     }))?;
-    let glass = b.material(Material::Dielectric(Dielectric::new(1.5, 1.0)))?;
-    let water = b.material(Material::Dielectric(Dielectric::new(1.333, 1.0)))?;
-    let gold = b.material(Material::Conductor(Conductor::metal(GOLD_ETA, GOLD_K)))?;
-    let mirror = b.material(Material::Conductor(Conductor::mirror()))?;
-    let black = b.material(Material::Diffuse(Diffuse::new(Color::ZERO)))?;
+    let glass = b.material(Bsdf::Dielectric(Dielectric::new(1.5, 1.0)))?;
+    let water = b.material(Bsdf::Dielectric(Dielectric::new(1.333, 1.0)))?;
+    let gold = b.material(Bsdf::Conductor(Conductor::metal(GOLD_ETA, GOLD_K)))?;
+    let mirror = b.material(Bsdf::Conductor(Conductor::mirror()))?;
+    let black = b.material(Bsdf::Diffuse(Diffuse::new(Color::ZERO)))?;
 
     // The room: [-1, 1] × [0, 2] × [-1, 1], open towards the camera; every wall faces inwards.
     let wall = |t: Vec3, axis: Vec3, angle: f32| {

@@ -1,7 +1,7 @@
 //! Textures: a colour as a function of the surface's (u, v).
 
 use crate::Color;
-use crate::image_io::Image;
+use crate::core::Image;
 use glam::{Affine2, Vec2};
 use std::sync::Arc;
 

@@ -3,10 +3,10 @@
 
 use glam::{Affine3A, Quat, Vec3};
 use snell_render::accel::Geometry;
-use snell_render::geometry::Ray;
-use snell_render::mesh::TriangleMesh;
+use snell_render::core::Ray;
 use snell_render::sampling::Pcg32;
 use snell_render::shape::Shape;
+use snell_render::shape::TriangleMesh;
 
 /// Seeded test inputs from the renderer's general-purpose PCG32, so the tests are reproducible.
 struct Rng(Pcg32);

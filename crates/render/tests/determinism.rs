@@ -1,9 +1,9 @@
 //! The same scene and seed give the same bits for any thread count, crop split or sample split; and the
 //! built-in scene renders with no non-finite sample.
 
-use snell_render::driver::RenderSettings;
 use snell_render::film::Film;
 use snell_render::integrator::Integrator;
+use snell_render::render::{RenderJob, RenderSettings};
 use snell_render::showcase::showcase_with;
 
 fn bits(film: &Film) -> Vec<u32> {
@@ -24,7 +24,7 @@ fn showcase_is_bit_identical_across_threads_crops_and_sample_ranges() {
         ..scene.settings.clone()
     };
     let run = |s: RenderSettings| {
-        let (film, stats) = scene.render(&s).unwrap();
+        let (film, stats) = RenderJob::with_settings(&scene, (s).clone()).run().unwrap();
         assert_eq!(stats.nonfinite, 0);
         film
     };
@@ -87,7 +87,7 @@ fn showcase_renders_finite_with_both_integrators() {
             progress: false,
             ..scene.settings.clone()
         };
-        let (film, stats) = scene.render(&s).unwrap();
+        let (film, stats) = RenderJob::with_settings(&scene, (s).clone()).run().unwrap();
         assert_eq!(stats.nonfinite, 0, "{}", integrator.name());
         let img = film.full_image();
         assert!(

@@ -4,13 +4,12 @@ use std::path::PathBuf;
 
 use glam::{Vec2, Vec3};
 use snell_render::camera::{Camera, FovAxis};
-use snell_render::driver::{RenderSettings, RenderStats, render};
+use snell_render::core::Ray;
+use snell_render::core::image::{Image, encode_srgb8, image_stats, rmse};
+use snell_render::film::Filter;
 use snell_render::film::{Film, MAX_SAMPLE_VALUE, PARTIAL_FORMAT_TAG};
-use snell_render::filter::Filter;
-use snell_render::geometry::Ray;
-use snell_render::image_io::{
-    Image, encode_srgb8, image_stats, read_exr_rgb, read_image_rgb, rmse, write_image,
-};
+use snell_render::io::{read_exr_rgb, read_image_rgb, write_image};
+use snell_render::render::{RenderSettings, RenderStats, render_with};
 use snell_render::sampling::Sampler;
 use snell_render::{Color, RenderError};
 
@@ -61,13 +60,13 @@ fn temp_path(name: &str) -> PathBuf {
 }
 
 fn whole() -> Film {
-    render(&camera(), &settings(), synthetic).unwrap().0
+    render_with(&camera(), &settings(), synthetic).unwrap().0
 }
 
 #[test]
 fn thread_count_does_not_change_bits() {
     let cam = camera();
-    let one = render(
+    let one = render_with(
         &cam,
         &RenderSettings {
             threads: Some(1),
@@ -76,7 +75,7 @@ fn thread_count_does_not_change_bits() {
         synthetic,
     )
     .unwrap();
-    let two = render(
+    let two = render_with(
         &cam,
         &RenderSettings {
             threads: Some(2),
@@ -85,7 +84,7 @@ fn thread_count_does_not_change_bits() {
         synthetic,
     )
     .unwrap();
-    let global = render(&cam, &settings(), synthetic).unwrap();
+    let global = render_with(&cam, &settings(), synthetic).unwrap();
     assert_eq!(bits(&one.0.to_rgb()), bits(&two.0.to_rgb()));
     assert_eq!(one.0, two.0);
     assert_eq!(one.0, global.0);
@@ -102,7 +101,7 @@ fn thread_count_does_not_change_bits() {
     let min = rgb.iter().map(|c| c.x).fold(f32::MAX, f32::min);
     assert!(max / min > 1e6, "{min} .. {max}");
     // A different seed changes the image.
-    let other = render(
+    let other = render_with(
         &cam,
         &RenderSettings {
             seed: 99,
@@ -126,7 +125,7 @@ fn four_crops_merge_to_whole() {
     let films: Vec<Film> = crops
         .iter()
         .map(|&c| {
-            render(
+            render_with(
                 &cam,
                 &RenderSettings {
                     crop: Some(c),
@@ -157,7 +156,7 @@ fn four_crops_merge_to_whole() {
 #[test]
 fn sample_ranges_merge_to_whole() {
     let cam = camera();
-    let a = render(
+    let a = render_with(
         &cam,
         &RenderSettings {
             samples: Some(0..3),
@@ -167,7 +166,7 @@ fn sample_ranges_merge_to_whole() {
     )
     .unwrap()
     .0;
-    let b = render(
+    let b = render_with(
         &cam,
         &RenderSettings {
             samples: Some(3..SPP),
@@ -186,7 +185,7 @@ fn sample_ranges_merge_to_whole() {
     assert_eq!(ba, whole);
     assert_eq!(bits(&ab.to_rgb()), bits(&whole.to_rgb()));
     // Overlapping sample ranges on the same pixels are refused; another seed too.
-    let c = render(
+    let c = render_with(
         &cam,
         &RenderSettings {
             samples: Some(2..4),
@@ -197,7 +196,7 @@ fn sample_ranges_merge_to_whole() {
     .unwrap()
     .0;
     assert!(a.clone().merge(&c).is_err());
-    let d = render(
+    let d = render_with(
         &cam,
         &RenderSettings {
             seed: 7,
@@ -226,7 +225,7 @@ fn mixed_crops_and_ranges_merge_exactly() {
     let films: Vec<Film> = parts
         .iter()
         .map(|(c, s)| {
-            render(
+            render_with(
                 &cam,
                 &RenderSettings {
                     crop: Some(*c),
@@ -252,7 +251,7 @@ fn mixed_crops_and_ranges_merge_exactly() {
 fn partial_exr_round_trip_is_exact_and_merges() {
     let cam = camera();
     let crop = [3, 5, 29, 22];
-    let a = render(
+    let a = render_with(
         &cam,
         &RenderSettings {
             crop: Some(crop),
@@ -277,7 +276,7 @@ fn partial_exr_round_trip_is_exact_and_merges() {
     assert_eq!(bits(&view.pixels), bits(&a.to_rgb()));
 
     // Files from two sample ranges merge to exactly the in-memory result.
-    let b = render(
+    let b = render_with(
         &cam,
         &RenderSettings {
             samples: Some(0..1),
@@ -287,7 +286,7 @@ fn partial_exr_round_trip_is_exact_and_merges() {
     )
     .unwrap()
     .0;
-    let c = render(
+    let c = render_with(
         &cam,
         &RenderSettings {
             samples: Some(6..SPP),
@@ -357,7 +356,7 @@ fn nan_negative_and_infinite_samples_are_dropped_and_counted() {
             Color::ONE
         }
     };
-    let (film, stats) = render(&cam, &settings(), bad).unwrap();
+    let (film, stats) = render_with(&cam, &settings(), bad).unwrap();
     // Replay the generator: the driver draws 2D filter, 2D lens, then the integrator's draw.
     let mut expected = 0u64;
     for y in 0..H {
@@ -431,7 +430,7 @@ fn bad_settings_are_errors() {
         },
     ];
     for s in bad {
-        let r = render(&cam, &s, synthetic);
+        let r = render_with(&cam, &s, synthetic);
         assert!(
             matches!(r, Err(RenderError::Invalid { .. })),
             "{s:?} gave {:?}",

@@ -3,9 +3,9 @@
 use glam::Vec3;
 use snell_render::Color;
 use snell_render::camera::{Camera, FovAxis};
-use snell_render::driver::{RenderSettings, render};
+use snell_render::core::Ray;
 use snell_render::film::Film;
-use snell_render::geometry::Ray;
+use snell_render::render::{RenderSettings, render_with};
 use snell_render::sampling::Sampler;
 
 const W: u32 = 24;
@@ -30,7 +30,7 @@ fn part(crop: [u32; 4], samples: std::ops::Range<u32>) -> Film {
         threads: Some(1),
         ..RenderSettings::default()
     };
-    render(&camera(), &settings, radiance).unwrap().0
+    render_with(&camera(), &settings, radiance).unwrap().0
 }
 
 #[test]

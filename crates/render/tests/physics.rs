@@ -3,12 +3,12 @@
 use glam::{Affine3A, Quat, Vec3};
 use snell_optics::{FresnelModel, conductor_reflectance, r0};
 use snell_render::Color;
+use snell_render::bsdf::{Bsdf, Conductor, Dielectric, Diffuse};
 use snell_render::camera::{Camera, FovAxis};
-use snell_render::driver::RenderSettings;
-use snell_render::filter::Filter;
+use snell_render::film::Filter;
 use snell_render::integrator::Integrator;
 use snell_render::light::Light;
-use snell_render::material::{Conductor, Dielectric, Diffuse, Material};
+use snell_render::render::{RenderJob, RenderSettings};
 use snell_render::scene::{Scene, SceneBuilder};
 use snell_render::shape::Shape;
 use std::f32::consts::FRAC_PI_2;
@@ -37,7 +37,9 @@ fn settings(spp: u32) -> RenderSettings {
 }
 
 fn render(scene: &Scene, spp: u32) -> Vec<Color> {
-    let (film, stats) = scene.render(&settings(spp)).expect("render");
+    let (film, stats) = RenderJob::with_settings(&scene, (settings(spp)).clone())
+        .run()
+        .expect("render");
     assert_eq!(stats.nonfinite, 0, "non-finite samples");
     film.to_rgb()
 }
@@ -77,7 +79,7 @@ fn cuboid(c: Vec3, half: Vec3) -> Shape {
     .unwrap()
 }
 
-fn furnace(material: Material, integrator: Integrator) -> Scene {
+fn furnace(material: Bsdf, integrator: Integrator) -> Scene {
     let mut b = SceneBuilder::new("furnace");
     let m = b.material(material).unwrap();
     b.shape(Shape::sphere(Vec3::ZERO, 1.0).unwrap(), m).unwrap();
@@ -101,16 +103,16 @@ fn furnace(material: Material, integrator: Integrator) -> Scene {
 /// whatever R is.
 #[test]
 fn white_furnace_dielectric_and_mirror() {
-    let mut cases: Vec<(String, Material)> = FresnelModel::ALL
+    let mut cases: Vec<(String, Bsdf)> = FresnelModel::ALL
         .iter()
         .map(|&m| {
             (
                 format!("glass/{m}"),
-                Material::Dielectric(Dielectric::new(1.5, 1.0).with_fresnel(m)),
+                Bsdf::Dielectric(Dielectric::new(1.5, 1.0).with_fresnel(m)),
             )
         })
         .collect();
-    cases.push(("mirror".into(), Material::Conductor(Conductor::mirror())));
+    cases.push(("mirror".into(), Bsdf::Conductor(Conductor::mirror())));
     for (name, material) in cases {
         let scene = furnace(material.clone(), PATH_NO_RR);
         for (i, p) in render(&scene, 64).iter().enumerate() {
@@ -141,7 +143,7 @@ fn white_furnace_dielectric_and_mirror() {
 #[test]
 fn white_furnace_whitted() {
     let scene = furnace(
-        Material::Dielectric(Dielectric::new(1.5, 1.0)),
+        Bsdf::Dielectric(Dielectric::new(1.5, 1.0)),
         Integrator::Whitted { max_depth: 40 },
     );
     for p in render(&scene, 1) {
@@ -155,10 +157,10 @@ fn white_furnace_whitted() {
 fn boundary_scene(integrator: Integrator) -> Scene {
     let mut b = SceneBuilder::new("boundary");
     let glass = b
-        .material(Material::Dielectric(Dielectric::new(1.5, 1.0)))
+        .material(Bsdf::Dielectric(Dielectric::new(1.5, 1.0)))
         .unwrap();
     let black = b
-        .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
+        .material(Bsdf::Diffuse(Diffuse::new(Color::ZERO)))
         .unwrap();
     b.shape(cuboid(Vec3::new(0.0, -50.0, 0.0), Vec3::splat(50.0)), glass)
         .unwrap();
@@ -202,18 +204,18 @@ fn radiance_scales_by_eta_squared_across_a_boundary() {
 /// summed over interreflections it transmits (1 − R0)/(1 + R0) = 0.923.
 fn slab_scene(integrator: Integrator) -> Scene {
     in_front_of_emitter(
-        Material::Dielectric(Dielectric::new(1.5, 1.0)),
+        Bsdf::Dielectric(Dielectric::new(1.5, 1.0)),
         cuboid(Vec3::ZERO, Vec3::new(20.0, 20.0, 0.1)),
         integrator,
     )
 }
 
 /// `shape` of `material` between a camera at normal incidence and a radiance-1 emitter, black elsewhere.
-fn in_front_of_emitter(material: Material, shape: Shape, integrator: Integrator) -> Scene {
+fn in_front_of_emitter(material: Bsdf, shape: Shape, integrator: Integrator) -> Scene {
     let mut b = SceneBuilder::new("transmission");
     let m = b.material(material).unwrap();
     let black = b
-        .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
+        .material(Bsdf::Diffuse(Diffuse::new(Color::ZERO)))
         .unwrap();
     b.shape(shape, m).unwrap();
     b.emitter(
@@ -260,10 +262,10 @@ fn beyond_the_critical_angle_only_reflection_is_seen() {
     for integrator in [PATH_DEEP, Integrator::whitted()] {
         let mut b = SceneBuilder::new("tir");
         let glass = b
-            .material(Material::Dielectric(Dielectric::new(1.5, 1.0)))
+            .material(Bsdf::Dielectric(Dielectric::new(1.5, 1.0)))
             .unwrap();
         let black = b
-            .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
+            .material(Bsdf::Diffuse(Diffuse::new(Color::ZERO)))
             .unwrap();
         b.shape(cuboid(Vec3::new(0.0, -50.0, 0.0), Vec3::splat(50.0)), glass)
             .unwrap();
@@ -303,10 +305,10 @@ fn whitted_mirror_shows_the_same_radiance() {
     let rho = 0.5;
     // The floor point P = origin, lit from straight above at distance 2.
     let expected = rho / std::f32::consts::PI * intensity / 4.0;
-    let build = |mirror: Option<Material>, cam: Camera| {
+    let build = |mirror: Option<Bsdf>, cam: Camera| {
         let mut b = SceneBuilder::new("mirror");
         let white = b
-            .material(Material::Diffuse(Diffuse::new(Color::splat(rho))))
+            .material(Bsdf::Diffuse(Diffuse::new(Color::splat(rho))))
             .unwrap();
         b.shape(rect(Vec3::ZERO, Vec3::Y, 5.0), white).unwrap();
         if let Some(m) = mirror {
@@ -334,7 +336,11 @@ fn whitted_mirror_shows_the_same_radiance() {
             crop: Some([4, 4, 5, 5]),
             ..settings(4)
         };
-        scene.render(&s).unwrap().0.to_rgb()[0]
+        RenderJob::with_settings(&scene, (s).clone())
+            .run()
+            .unwrap()
+            .0
+            .to_rgb()[0]
     };
     let direct = centre(&build(
         None,
@@ -349,11 +355,11 @@ fn whitted_mirror_shows_the_same_radiance() {
         9,
     );
     let seen_in_mirror = centre(&build(
-        Some(Material::Conductor(Conductor::mirror())),
+        Some(Bsdf::Conductor(Conductor::mirror())),
         mirror_cam.clone(),
     ));
     let seen_in_gold = centre(&build(
-        Some(Material::Conductor(Conductor::metal(
+        Some(Bsdf::Conductor(Conductor::metal(
             snell_render::showcase::GOLD_ETA,
             snell_render::showcase::GOLD_K,
         ))),
@@ -391,7 +397,7 @@ fn roulette_is_not_skewed_by_radiance_scaling() {
         rr_depth: 1,
         hide_emitters: false,
     };
-    let scene = furnace(Material::Dielectric(Dielectric::new(1.5, 1.0)), rr);
+    let scene = furnace(Bsdf::Dielectric(Dielectric::new(1.5, 1.0)), rr);
     let px = render(&scene, 1);
     let m = mean(&px).x;
     let var = px.iter().map(|p| (p.x - m).powi(2)).sum::<f32>() / px.len() as f32;
@@ -433,10 +439,10 @@ fn assert_floor_under_emitter_reads(rho: f32, emitter: Shape, l: f32, cam: Camer
     ] {
         let mut b = SceneBuilder::new("floor under an emitter");
         let white = b
-            .material(Material::Diffuse(Diffuse::new(Color::splat(rho))))
+            .material(Bsdf::Diffuse(Diffuse::new(Color::splat(rho))))
             .unwrap();
         let black = b
-            .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
+            .material(Bsdf::Diffuse(Diffuse::new(Color::ZERO)))
             .unwrap();
         b.shape(rect(Vec3::ZERO, Vec3::Y, 10.0), white).unwrap();
         b.emitter(emitter.clone(), black, Color::splat(l)).unwrap();
@@ -457,12 +463,12 @@ fn assert_floor_under_emitter_reads(rho: f32, emitter: Shape, l: f32, cam: Camer
 /// thick slab in closed form: it transmits (1 − R0)/(1 + R0) too.
 #[test]
 fn thin_pane_transmits_like_a_slab() {
-    use snell_render::material::ThinDielectric;
+    use snell_render::bsdf::ThinDielectric;
     let r = r0(1.5f32, 1.0);
     let expected = (1.0 - r) / (1.0 + r);
     for integrator in [PATH_DEEP, Integrator::whitted()] {
         let scene = in_front_of_emitter(
-            Material::ThinDielectric(ThinDielectric::new(1.5, 1.0)),
+            Bsdf::ThinDielectric(ThinDielectric::new(1.5, 1.0)),
             rect(Vec3::ZERO, Vec3::Z, 20.0),
             integrator,
         );
@@ -482,7 +488,7 @@ fn thin_pane_transmits_like_a_slab() {
 /// upper half), its pdf and the MIS weights must agree for this to hold.
 #[test]
 fn environment_map_lights_a_floor_like_its_closed_form() {
-    use snell_render::image_io::Image;
+    use snell_render::core::image::Image;
     use snell_render::light::EnvMap;
     use std::sync::Arc;
     let (w, h) = (32u32, 16u32);
@@ -497,7 +503,7 @@ fn environment_map_lights_a_floor_like_its_closed_form() {
     let map = EnvMap::new(Arc::new(img), Affine3A::IDENTITY, 1.0).unwrap();
     let mut b = SceneBuilder::new("sky");
     let white = b
-        .material(Material::Diffuse(Diffuse::new(Color::splat(0.5))))
+        .material(Bsdf::Diffuse(Diffuse::new(Color::splat(0.5))))
         .unwrap();
     b.shape(rect(Vec3::ZERO, Vec3::Y, 10.0), white).unwrap();
     b.light(Light::EnvMap(map)).unwrap();

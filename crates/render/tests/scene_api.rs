@@ -2,12 +2,12 @@
 
 use glam::{Affine3A, Vec2, Vec3};
 use snell_render::Color;
+use snell_render::bsdf::{Bsdf, Dielectric, Diffuse};
 use snell_render::camera::{Camera, FovAxis};
-use snell_render::driver::RenderSettings;
-use snell_render::material::{Dielectric, Diffuse, Material};
-use snell_render::mesh::TriangleMesh;
+use snell_render::render::{RenderJob, RenderSettings};
 use snell_render::scene::SceneBuilder;
 use snell_render::shape::Shape;
+use snell_render::shape::TriangleMesh;
 
 fn cam() -> Camera {
     Camera::perspective(
@@ -34,9 +34,7 @@ fn degenerate_triangles_are_skipped_and_reported() {
         indices: vec![[0, 1, 2], [0, 1, 3]],
     };
     let mut b = SceneBuilder::new("mesh");
-    let m = b
-        .material(Material::Diffuse(Diffuse::new(Color::ONE)))
-        .unwrap();
+    let m = b.material(Bsdf::Diffuse(Diffuse::new(Color::ONE))).unwrap();
     b.shape(Shape::mesh(mesh, Affine3A::IDENTITY).unwrap(), m)
         .unwrap();
     b.camera(cam());
@@ -47,12 +45,16 @@ fn degenerate_triangles_are_skipped_and_reported() {
         "{:?}",
         scene.warnings
     );
-    let (_, stats) = scene
-        .render(&RenderSettings {
+    let (_, stats) = RenderJob::with_settings(
+        &scene,
+        (RenderSettings {
             spp: 1,
             ..RenderSettings::default()
         })
-        .unwrap();
+        .clone(),
+    )
+    .run()
+    .unwrap();
     assert_eq!(stats.nonfinite, 0);
 }
 
@@ -73,12 +75,12 @@ fn bad_input_is_an_error_that_names_it() {
     );
     let mut b = SceneBuilder::new("bad");
     err(
-        b.material(Material::Dielectric(Dielectric::new(0.0, 1.0)))
+        b.material(Bsdf::Dielectric(Dielectric::new(0.0, 1.0)))
             .unwrap_err(),
         "int_ior",
     );
     err(
-        b.material(Material::Dielectric(Dielectric::new(1.5, -1.0)))
+        b.material(Bsdf::Dielectric(Dielectric::new(1.5, -1.0)))
             .unwrap_err(),
         "ext_ior",
     );
@@ -96,12 +98,16 @@ fn bad_input_is_an_error_that_names_it() {
     let scene = b.build().unwrap();
     for spp in [0, u32::MAX] {
         err(
-            scene
-                .render(&RenderSettings {
+            RenderJob::with_settings(
+                &scene,
+                (RenderSettings {
                     spp,
                     ..RenderSettings::default()
                 })
-                .unwrap_err(),
+                .clone(),
+            )
+            .run()
+            .unwrap_err(),
             "samples",
         );
     }

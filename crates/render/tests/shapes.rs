@@ -6,10 +6,10 @@ use std::path::PathBuf;
 use glam::{Affine3A, Quat, Vec2, Vec3};
 use snell_render::RenderError;
 use snell_render::accel::Geometry;
-use snell_render::geometry::{Ray, SurfaceHit, spawn_ray, spawn_ray_to};
-use snell_render::mesh::TriangleMesh;
+use snell_render::core::{Ray, SurfaceHit, spawn_ray, spawn_ray_to};
 use snell_render::sampling::Pcg32;
 use snell_render::shape::Shape;
+use snell_render::shape::TriangleMesh;
 
 /// Seeded test inputs from the renderer's general-purpose PCG32, so the tests are reproducible.
 struct Rng(Pcg32);
@@ -59,7 +59,7 @@ fn sphere_hits_at_known_points() {
     let h = hit(&g, Vec3::new(1.0, 2.0, -10.0), Vec3::Z);
     assert!((h.t - 11.0).abs() < 1e-5, "{}", h.t);
     assert!(close(h.p, Vec3::new(1.0, 2.0, 1.0), 1e-6));
-    assert!(close(h.ng, -Vec3::Z, 1e-6) && h.ns == h.ng);
+    assert!(close(h.ng, -Vec3::Z, 1e-6) && h.shading.n == h.ng);
     assert!(
         (h.uv - Vec2::new(0.0, 1.0)).abs().max_element() < 1e-4,
         "{}",
@@ -201,8 +201,10 @@ fn flip_normals_reverses_the_outside() {
                     f32::INFINITY,
                 );
                 let h = h.expect("aimed at the centre");
-                assert!((h.ng.length() - 1.0).abs() < 1e-5 && (h.ns.length() - 1.0).abs() < 1e-5);
-                assert!(h.ns.dot(h.ng) >= 0.0);
+                assert!(
+                    (h.ng.length() - 1.0).abs() < 1e-5 && (h.shading.n.length() - 1.0).abs() < 1e-5
+                );
+                assert!(h.shading.n.dot(h.ng) >= 0.0);
                 let outward = h.ng.dot(h.p) > 0.0;
                 assert_eq!(outward, !flip, "normal {} at {}", h.ng, h.p);
                 let smp = s.sample_area(rng.v3());
@@ -240,7 +242,11 @@ fn mesh_normals_uvs_and_degenerates() {
     assert!(close(h.uv.extend(0.0), Vec3::new(0.25, 0.25, 0.0), 1e-6));
     let expect =
         (0.5 * Vec3::Z + 0.25 * Vec3::Z + 0.25 * (Vec3::Z + Vec3::X).normalize()).normalize();
-    assert!(close(h.ns, expect, 1e-6), "{} vs {expect}", h.ns);
+    assert!(
+        close(h.shading.n, expect, 1e-6),
+        "{} vs {expect}",
+        h.shading.n
+    );
     assert!(h.prim == 0 && h.shape == 0);
     // All-degenerate meshes are rejected.
     let flat = TriangleMesh::new(

@@ -6,16 +6,17 @@ use crate::xml::Elem;
 use glam::{Affine2, Affine3A, Vec2, Vec3};
 use snell_optics::FresnelModel;
 use snell_render::Color;
+use snell_render::bsdf::{Bsdf, Conductor, Dielectric, Diffuse, ThinDielectric, TwoSided};
 use snell_render::camera::{Camera, FovAxis, MAX_RESOLUTION};
-use snell_render::driver::{MAX_SPP, RenderSettings};
-use snell_render::filter::Filter;
-use snell_render::image_io::{Image, read_exr_rgb, read_image_rgb};
+use snell_render::core::image::Image;
+use snell_render::film::Filter;
 use snell_render::integrator::Integrator;
+use snell_render::io::{read_exr_rgb, read_image_rgb};
 use snell_render::light::{EnvMap, Light};
-use snell_render::material::{Conductor, Dielectric, Diffuse, Material, ThinDielectric};
-use snell_render::mesh::TriangleMesh;
+use snell_render::render::{MAX_SPP, RenderSettings};
 use snell_render::scene::{Scene, SceneBuilder};
 use snell_render::shape::Shape;
+use snell_render::shape::TriangleMesh;
 use snell_render::texture::Texture;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -23,13 +24,41 @@ use std::sync::Arc;
 
 /// Plugins snell supports, per element kind.
 const SHAPES: &[&str] = &["sphere", "rectangle", "disk", "cube", "obj", "ply"];
-const BSDFS: &[&str] = &[
-    "diffuse",
-    "dielectric",
-    "thindielectric",
-    "conductor",
-    "twosided",
-];
+const BSDFS: &[&str] = &BsdfPlugin::NAMES;
+
+/// The BSDF plugins snell supports; matched exhaustively, so a new one must be handled everywhere.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum BsdfPlugin {
+    Diffuse,
+    Dielectric,
+    ThinDielectric,
+    Conductor,
+    TwoSided,
+}
+
+impl BsdfPlugin {
+    const ALL: [BsdfPlugin; 5] = [
+        BsdfPlugin::Diffuse,
+        BsdfPlugin::Dielectric,
+        BsdfPlugin::ThinDielectric,
+        BsdfPlugin::Conductor,
+        BsdfPlugin::TwoSided,
+    ];
+    const NAMES: [&'static str; 5] = [
+        "diffuse",
+        "dielectric",
+        "thindielectric",
+        "conductor",
+        "twosided",
+    ];
+
+    fn from_name(name: &str) -> Option<BsdfPlugin> {
+        Self::NAMES
+            .iter()
+            .position(|n| *n == name)
+            .map(|i| Self::ALL[i])
+    }
+}
 const EMITTERS: &[&str] = &["area", "constant", "point", "directional", "envmap"];
 const SENSORS: &[&str] = &["perspective", "thinlens"];
 const FILMS: &[&str] = &["hdrfilm"];
@@ -138,7 +167,7 @@ pub(crate) struct Builder<'a> {
     pub ids: HashMap<String, &'a Elem>,
     pub warnings: Vec<Warning>,
     b: SceneBuilder,
-    /// Material id per element (by address), so a referenced bsdf is added once.
+    /// Bsdf id per element (by address), so a referenced bsdf is added once.
     material_cache: HashMap<usize, u32>,
     default_material: Option<u32>,
     black_material: Option<u32>,
@@ -668,7 +697,7 @@ impl<'a> Builder<'a> {
         }
         let m = self
             .b
-            .material(Material::Diffuse(Diffuse::new(Color::splat(0.5))))
+            .material(Bsdf::Diffuse(Diffuse::new(Color::splat(0.5))))
             .map_err(render_err(loc))?;
         self.default_material = Some(m);
         Ok(m)
@@ -680,7 +709,7 @@ impl<'a> Builder<'a> {
         }
         let m = self
             .b
-            .material(Material::Diffuse(Diffuse::new(Color::ZERO)))
+            .material(Bsdf::Diffuse(Diffuse::new(Color::ZERO)))
             .map_err(render_err(loc))?;
         self.black_material = Some(m);
         Ok(m)
@@ -698,14 +727,18 @@ impl<'a> Builder<'a> {
         Ok(id)
     }
 
-    fn bsdf(&mut self, e: &'a Elem) -> Result<Material, SceneError> {
+    fn bsdf(&mut self, e: &'a Elem) -> Result<Bsdf, SceneError> {
         let ty = plugin_type(e, BSDFS)?;
+        let kind = BsdfPlugin::from_name(ty).ok_or_else(|| SceneError::Structure {
+            location: e.loc.clone(),
+            message: format!("bsdf type '{ty}' has no builder (a snell bug)"),
+        })?;
         let p = self.params(e)?;
-        let m = match ty {
-            "diffuse" => Material::Diffuse(Diffuse {
+        let m = match kind {
+            BsdfPlugin::Diffuse => Bsdf::Diffuse(Diffuse {
                 reflectance: self.texture_param(&p, "reflectance", Color::splat(0.5))?,
             }),
-            "dielectric" => {
+            BsdfPlugin::Dielectric => {
                 let d = Dielectric {
                     int_ior: ior(&p, "int_ior", "bk7")?,
                     ext_ior: ior(&p, "ext_ior", "air")?,
@@ -713,9 +746,9 @@ impl<'a> Builder<'a> {
                     specular_reflectance: p.color("specular_reflectance", Color::ONE)?,
                     specular_transmittance: p.color("specular_transmittance", Color::ONE)?,
                 };
-                Material::Dielectric(d)
+                Bsdf::Dielectric(d)
             }
-            "thindielectric" => {
+            BsdfPlugin::ThinDielectric => {
                 let d = ThinDielectric {
                     int_ior: ior(&p, "int_ior", "bk7")?,
                     ext_ior: ior(&p, "ext_ior", "air")?,
@@ -734,9 +767,9 @@ impl<'a> Builder<'a> {
                         ));
                     }
                 }
-                Material::ThinDielectric(d)
+                Bsdf::ThinDielectric(d)
             }
-            "conductor" => {
+            BsdfPlugin::Conductor => {
                 let tint = p.color("specular_reflectance", Color::ONE)?;
                 let eta = p.color_opt("eta")?;
                 let k = p.color_opt("k")?;
@@ -772,36 +805,43 @@ impl<'a> Builder<'a> {
                         }
                     }
                 };
-                Material::Conductor(Conductor {
+                Bsdf::Conductor(Conductor {
                     index,
                     specular_reflectance: tint,
                 })
             }
-            _ => {
+            BsdfPlugin::TwoSided => {
                 let inner = p.objects("bsdf");
-                match inner[..] {
-                    [one] => {
-                        let m = self.bsdf(one.elem)?;
-                        if matches!(m, Material::TwoSided(_)) {
-                            return Err(SceneError::Structure {
-                                location: one.loc.clone(),
-                                message: "twosided inside twosided".into(),
-                            });
-                        }
-                        Material::TwoSided(Box::new(m))
-                    }
-                    [] => {
+                let mut sides = Vec::with_capacity(2);
+                for one in &inner {
+                    let m = self.bsdf(one.elem)?;
+                    if matches!(m, Bsdf::TwoSided(_)) {
                         return Err(SceneError::Structure {
-                            location: e.loc.clone(),
-                            message: "bsdf 'twosided' needs one nested <bsdf>".into(),
+                            location: one.loc.clone(),
+                            message: "twosided inside twosided".into(),
                         });
                     }
-                    [_, second, ..] => {
-                        return Err(unsupported(
-                            &second.loc,
-                            "twosided with a different bsdf on each side",
-                            Some("give one nested <bsdf>, used on both sides"),
-                        ));
+                    sides.push(m);
+                }
+                // Mitsuba: one nested BSDF is used on both sides, two are front and back.
+                match (sides.pop(), sides.pop(), inner.get(2)) {
+                    (Some(back), Some(front), None) => {
+                        Bsdf::TwoSided(TwoSided::with_back(front, back))
+                    }
+                    (Some(m), None, _) => Bsdf::TwoSided(TwoSided::new(m)),
+                    (None, _, _) => {
+                        return Err(SceneError::Structure {
+                            location: e.loc.clone(),
+                            message: "bsdf 'twosided' needs one or two nested <bsdf>s".into(),
+                        });
+                    }
+                    (Some(_), Some(_), Some(third)) => {
+                        return Err(SceneError::Structure {
+                            location: third.loc.clone(),
+                            message:
+                                "bsdf 'twosided' takes at most two nested <bsdf>s (front, back)"
+                                    .into(),
+                        });
                     }
                 }
             }

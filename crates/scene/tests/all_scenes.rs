@@ -1,6 +1,7 @@
 //! Every example scene in `scenes/` loads and renders with zero non-finite samples, with both integrators.
 
 use snell_render::integrator::Integrator;
+use snell_render::render::RenderJob;
 use std::path::PathBuf;
 
 #[test]
@@ -21,8 +22,8 @@ fn every_example_scene_renders_finite() {
         for integrator in [scene.integrator, Integrator::whitted()] {
             scene.integrator = integrator;
             let settings = scene.settings.clone();
-            let (film, stats) = scene
-                .render(&settings)
+            let (film, stats) = RenderJob::with_settings(&scene, (settings).clone())
+                .run()
                 .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert_eq!(
                 stats.nonfinite,

@@ -2,11 +2,12 @@
 //! metals, emitters and the camera, checked against their definitions.
 
 use glam::Vec3;
+use snell_render::bsdf::Bsdf;
 use snell_render::camera::Camera;
-use snell_render::image_io::{Image, write_image};
+use snell_render::core::image::Image;
 use snell_render::integrator::Integrator;
+use snell_render::io::write_image;
 use snell_render::light::Light;
-use snell_render::material::Material;
 use snell_scene::load_str;
 
 const SENSOR: &str = r#"<sensor type="perspective"><float name="fov" value="40"/></sensor>"#;
@@ -93,10 +94,7 @@ fn the_sensor_follows_mitsuba() {
     )
     .unwrap();
     assert_eq!((s.camera.width(), s.camera.height()), (768, 576));
-    assert_eq!(
-        s.settings.filter,
-        snell_render::filter::Filter::gaussian(0.5)
-    );
+    assert_eq!(s.settings.filter, snell_render::film::Filter::gaussian(0.5));
     assert_eq!(s.integrator, Integrator::default());
     // focal_length 50mm: the diagonal fov of a 36 × 24 mm film.
     let (s, _) = load_str(
@@ -135,25 +133,24 @@ fn integrators() {
     ));
 }
 
-fn first_material(s: &snell_render::scene::Scene) -> Material {
+fn first_material(s: &snell_render::scene::Scene) -> Bsdf {
     // The material of the shape at the origin, through a hit on it.
-    let ray =
-        snell_render::geometry::Ray::new(Vec3::new(0.0, 0.0, 10.0), Vec3::new(0.0, 0.0, -1.0));
+    let ray = snell_render::core::Ray::new(Vec3::new(0.0, 0.0, 10.0), Vec3::new(0.0, 0.0, -1.0));
     let hit = s.intersect(&ray, f32::INFINITY).expect("hit");
-    s.material(&hit).clone()
+    s.bsdf(&hit).clone()
 }
 
 #[test]
 fn named_media_and_metals() {
     let s = load(r#"<shape type="sphere"><bsdf type="dielectric"/></shape>"#);
-    let Material::Dielectric(d) = first_material(&s) else {
+    let Bsdf::Dielectric(d) = first_material(&s) else {
         panic!()
     };
     assert_eq!((d.int_ior, d.ext_ior), (1.5046, 1.00028)); // Mitsuba's defaults: bk7 in air
     let s = load(
         r#"<shape type="sphere"><bsdf type="dielectric"><string name="int_ior" value="water"/><float name="ext_ior" value="1.5"/><string name="fresnel" value="schlick2"/></bsdf></shape>"#,
     );
-    let Material::Dielectric(d) = first_material(&s) else {
+    let Bsdf::Dielectric(d) = first_material(&s) else {
         panic!()
     };
     assert_eq!(
@@ -163,7 +160,7 @@ fn named_media_and_metals() {
     let s = load(
         r#"<shape type="sphere"><bsdf type="conductor"><string name="material" value="Au"/></bsdf></shape>"#,
     );
-    let Material::Conductor(c) = first_material(&s) else {
+    let Bsdf::Conductor(c) = first_material(&s) else {
         panic!()
     };
     let (eta, k) = c.index.unwrap();
@@ -177,10 +174,11 @@ fn named_media_and_metals() {
     let s = load(
         r#"<shape type="sphere"><bsdf type="twosided"><bsdf type="conductor"/></bsdf></shape>"#,
     );
-    let Material::TwoSided(inner) = first_material(&s) else {
+    let Bsdf::TwoSided(inner) = first_material(&s) else {
         panic!()
     };
-    assert!(matches!(*inner, Material::Conductor(ref c) if c.index.is_none()));
+    assert!(matches!(*inner.front, Bsdf::Conductor(ref c) if c.index.is_none()));
+    assert!(matches!(*inner.back, Bsdf::Conductor(ref c) if c.index.is_none()));
 }
 
 #[test]
@@ -199,7 +197,7 @@ fn emitters() {
     assert!(matches!(l[2], Light::Constant { radiance } if radiance == Vec3::ONE));
     assert!(matches!(l[3], Light::Area { radiance, .. } if radiance == Vec3::new(2.0, 3.0, 4.0)));
     // A shape that emits and names no bsdf is black, as in Mitsuba.
-    let Material::Diffuse(d) = first_material(&s) else {
+    let Bsdf::Diffuse(d) = first_material(&s) else {
         panic!()
     };
     assert_eq!(d.reflectance.max_value(), 0.0);

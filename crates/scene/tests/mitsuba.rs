@@ -10,7 +10,9 @@
 //! `underwater` has the camera inside a medium (water, n = 1.333): it checks the (η1/η2)² radiance
 //! scaling across the surface, in Mitsuba's convention.
 
-use snell_render::image_io::{Image, image_stats, read_exr_rgb, rmse};
+use snell_render::core::image::{Image, image_stats, rmse};
+use snell_render::io::read_exr_rgb;
+use snell_render::render::RenderJob;
 use std::path::PathBuf;
 
 const RES: u32 = 128;
@@ -79,8 +81,8 @@ fn compare(scene: &'static str) -> Figures {
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.integrator.name(), "path", "{scene}");
     let settings = s.settings.clone();
-    let (film, stats) = s
-        .render(&settings)
+    let (film, stats) = RenderJob::with_settings(&s, (settings).clone())
+        .run()
         .unwrap_or_else(|e| panic!("{scene}: {e}"));
     assert_eq!(stats.nonfinite, 0, "{scene}: non-finite samples");
     let image = film.full_image();

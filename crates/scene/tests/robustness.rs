@@ -3,26 +3,12 @@
 //! error has a location and a message. A deterministic, CI-sized companion of the cargo-fuzz target in
 //! `fuzz/`; inputs that once crashed the loader are kept at the end.
 
+use snell_render::sampling::Pcg32;
 use snell_scene::load_str;
 use std::path::PathBuf;
 
 fn scenes_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
-}
-
-/// SplitMix64: a small deterministic generator for the mutations.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
 }
 
 const HOSTILE: &[&str] = &[
@@ -66,7 +52,7 @@ fn check(xml: &str) {
 
 #[test]
 fn mutated_example_scenes_never_panic() {
-    let mut rng = Rng(0x5eed);
+    let mut rng = Pcg32::new(0x5eed, 0);
     let mut files: Vec<PathBuf> = std::fs::read_dir(scenes_dir())
         .unwrap()
         .filter_map(|e| e.ok().map(|e| e.path()))

@@ -3,7 +3,8 @@
 //! `hide_emitters`, so images can be compared with Mitsuba's.
 
 use crate::Color;
-use crate::geometry::{Ray, spawn_ray, spawn_ray_to};
+use crate::bsdf::{BsdfContext, BsdfFlags, LocalHit};
+use crate::core::{Ray, spawn_ray, spawn_ray_to};
 use crate::light::Light;
 use crate::sampling::{Sampler, power_heuristic};
 use crate::scene::Scene;
@@ -89,16 +90,18 @@ pub(super) fn radiance(
             break;
         }
 
-        let material = scene.material(&hit);
-        let d = ray.d;
+        let bsdf = scene.bsdf(&hit);
+        let local = LocalHit::new(&hit, ray.d);
+        let ctx = BsdfContext::default();
 
-        // Next-event estimation: one light chosen uniformly.
-        if !material.is_delta() && !lights.is_empty() {
+        // Next-event estimation: one light chosen uniformly, where the BSDF has a lobe with a density.
+        if bsdf.flags().intersects(BsdfFlags::SMOOTH) && !lights.is_empty() {
             let pick = ((sampler.next_1d() * lights.len() as f32) as usize).min(lights.len() - 1);
             let light = &lights[pick];
             let u = sampler.next_2d().extend(sampler.next_1d());
             if let Some(ls) = light.sample(hit.p, u, shapes) {
-                let f = material.eval(d, ls.wi, &hit);
+                let wi = hit.shading.to_local(ls.wi);
+                let f = bsdf.eval(&ctx, &local, wi);
                 if f.max_element() > 0.0 && ls.pdf > 0.0 {
                     let (shadow, ts) = match ls.point {
                         Some(p) => spawn_ray_to(&hit, p),
@@ -110,7 +113,7 @@ pub(super) fn radiance(
                         let w = if ls.delta {
                             1.0
                         } else {
-                            power_heuristic(1, lp, 1, material.pdf(d, ls.wi, &hit))
+                            power_heuristic(1, lp, 1, bsdf.pdf(&ctx, &local, wi))
                         };
                         l += throughput * f * ls.radiance * (w / lp);
                     }
@@ -121,7 +124,7 @@ pub(super) fn radiance(
         // Continue the path by sampling the BSDF.
         let u1 = sampler.next_1d();
         let u2 = sampler.next_2d();
-        let Some(bs) = material.sample(d, &hit, u1, u2) else {
+        let Some(bs) = bsdf.sample(&ctx, &local, u1, u2) else {
             break;
         };
         if bs.pdf.is_nan() || bs.pdf <= 0.0 || !bs.weight.is_finite() {
@@ -131,9 +134,9 @@ pub(super) fn radiance(
         eta *= bs.eta;
         prev = Previous {
             p: hit.p,
-            bsdf_pdf: (!bs.delta).then_some(bs.pdf),
+            bsdf_pdf: (!bs.is_delta()).then_some(bs.pdf),
         };
-        ray = spawn_ray(&hit, bs.wi);
+        ray = spawn_ray(&hit, hit.shading.to_world(bs.wi));
         t_max = f32::INFINITY;
         depth += 1;
 

@@ -1,12 +1,17 @@
 //! Whitted-style recursive ray tracing: the deterministic reflect/refract tree of the paper.
+//!
+//! Through the same BSDF interface as the path tracer: at every hit the non-delta lobes are evaluated
+//! for direct light from point, directional and area lights (one shadow ray each), and each delta lobe
+//! (reflection, transmission) is followed as its own branch, by sampling the BSDF restricted to that
+//! lobe, so the branch weight is R or T exactly. Glossy lobes are evaluated for direct light only.
 
 use crate::Color;
-use crate::geometry::{Ray, SurfaceHit, spawn_ray, spawn_ray_to};
+use crate::bsdf::{BsdfContext, BsdfFlags, LocalHit};
+use crate::core::{Ray, SurfaceHit, spawn_ray, spawn_ray_to};
 use crate::light::Light;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
-use glam::Vec3;
-use std::f32::consts::FRAC_1_PI;
+use glam::{Vec2, Vec3};
 
 pub(super) fn radiance(
     scene: &Scene,
@@ -37,15 +42,26 @@ fn trace(
     };
     let d = ray.d;
     let mut l = emitted(scene, &hit, d);
-    let material = scene.material(&hit);
-    if let Some(rho) = material.diffuse_reflectance(d, &hit) {
-        l += rho * FRAC_1_PI * direct(scene, &hit, d, sampler, rays);
+    let bsdf = scene.bsdf(&hit);
+    let local = LocalHit::new(&hit, d);
+    let flags = bsdf.flags();
+    if flags.intersects(BsdfFlags::SMOOTH) {
+        l += direct(scene, &hit, &local, sampler, rays);
     }
     if depth + 1 < max_depth {
-        for b in material.branches(d, &hit) {
-            if b.weight.max_element() > 0.0 {
-                let next = spawn_ray(&hit, b.wi);
-                l += b.weight
+        for lobe in [BsdfFlags::DELTA_REFLECTION, BsdfFlags::DELTA_TRANSMISSION] {
+            if !flags.intersects(lobe) {
+                continue;
+            }
+            // Restricted to one delta lobe, the sample is that lobe's direction with weight R or T
+            // (and the (η1/η2)² radiance scaling); the random numbers are not used.
+            let Some(s) = bsdf.sample(&BsdfContext::only(lobe), &local, 0.5, Vec2::splat(0.5))
+            else {
+                continue;
+            };
+            if s.weight.max_element() > 0.0 {
+                let next = spawn_ray(&hit, hit.shading.to_world(s.wi));
+                l += s.weight
                     * trace(
                         scene,
                         &next,
@@ -65,24 +81,21 @@ fn trace(
 fn emitted(scene: &Scene, hit: &SurfaceHit, d: Vec3) -> Color {
     match scene.area_light(hit) {
         Some((_, Light::Area { radiance, .. })) if d.dot(hit.ng) < 0.0 => *radiance,
-        _ => Color::ZERO,
+        Some(_) | None => Color::ZERO,
     }
 }
 
-/// Σ over point, directional and area lights of Li · cos θ (one shadow ray each; area lights are
-/// sampled once per camera sample, so they converge with the sample count).
+/// Σ over point, directional and area lights of f · cos θ · Li / pdf (one shadow ray each; area
+/// lights are sampled once per camera sample, so they converge with the sample count).
 fn direct(
     scene: &Scene,
     hit: &SurfaceHit,
-    d: Vec3,
+    local: &LocalHit,
     sampler: &mut Sampler,
     rays: &mut u64,
 ) -> Color {
-    let n = if hit.ns.dot(hit.ng) < 0.0 {
-        -hit.ns
-    } else {
-        hit.ns
-    };
+    let bsdf = scene.bsdf(hit);
+    let ctx = BsdfContext::only(BsdfFlags::SMOOTH);
     let mut sum = Color::ZERO;
     for light in scene.lights() {
         if light.is_environment() {
@@ -92,8 +105,8 @@ fn direct(
         let Some(ls) = light.sample(hit.p, u, scene.geometry().shapes()) else {
             continue;
         };
-        let cos = ls.wi.dot(n);
-        if cos <= 0.0 || ls.wi.dot(hit.ng) <= 0.0 || -d.dot(hit.ng) <= 0.0 {
+        let f = bsdf.eval(&ctx, local, hit.shading.to_local(ls.wi));
+        if f.max_element() <= 0.0 {
             continue;
         }
         let (shadow, t) = match ls.point {
@@ -102,7 +115,7 @@ fn direct(
         };
         *rays += 1;
         if !scene.occluded(&shadow, t) {
-            sum += ls.radiance * (cos / ls.pdf);
+            sum += f * ls.radiance / ls.pdf;
         }
     }
     sum

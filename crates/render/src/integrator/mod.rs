@@ -1,13 +1,60 @@
 //! Integrators: how radiance along a camera ray is estimated.
+//!
+//! Files: `mod.rs` the [`Integrator`] settings and dispatch; `path.rs` the path tracer; `whitted.rs`
+//! the Whitted tracer. Both reach materials only through [`crate::bsdf::Bsdf`]'s `sample`, `eval` and
+//! `pdf`. Must not know: file formats, the film's layout, threads.
 
 mod path;
 mod whitted;
 
+use std::fmt;
+use std::str::FromStr;
+
 use crate::Color;
+use crate::core::Ray;
 use crate::error::RenderError;
-use crate::geometry::Ray;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
+
+/// Which integrator, without its parameters: what a user names to override a scene's choice.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum IntegratorKind {
+    /// [`Integrator::Whitted`].
+    Whitted,
+    /// [`Integrator::Path`].
+    Path,
+}
+
+impl IntegratorKind {
+    /// Every kind, in the order the CLI lists them.
+    pub const ALL: [IntegratorKind; 2] = [IntegratorKind::Path, IntegratorKind::Whitted];
+
+    /// The name the CLI, Python and scene files use.
+    pub fn name(self) -> &'static str {
+        match self {
+            IntegratorKind::Whitted => "whitted",
+            IntegratorKind::Path => "path",
+        }
+    }
+}
+
+impl fmt::Display for IntegratorKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for IntegratorKind {
+    type Err = RenderError;
+
+    /// `whitted` or `path`; anything else is an error naming both.
+    fn from_str(s: &str) -> Result<Self, RenderError> {
+        IntegratorKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| RenderError::invalid("integrator", s, "whitted or path"))
+    }
+}
 
 /// The light-transport algorithm and its parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -48,12 +95,17 @@ impl Integrator {
         Integrator::Whitted { max_depth: 16 }
     }
 
+    /// Which integrator this is.
+    pub fn kind(&self) -> IntegratorKind {
+        match self {
+            Integrator::Whitted { .. } => IntegratorKind::Whitted,
+            Integrator::Path { .. } => IntegratorKind::Path,
+        }
+    }
+
     /// The integrator's name as the CLI and scene files spell it.
     pub fn name(&self) -> &'static str {
-        match self {
-            Integrator::Whitted { .. } => "whitted",
-            Integrator::Path { .. } => "path",
-        }
+        self.kind().name()
     }
 
     /// The same integrator with another maximum depth (Mitsuba's `max_depth`; for Whitted, −1 means 64).
@@ -79,21 +131,18 @@ impl Integrator {
     /// the path depth when switching to `path`; `max_depth` must be −1 (unbounded) or ≥ 1.
     pub fn with_overrides(
         self,
-        name: Option<&str>,
+        kind: Option<IntegratorKind>,
         max_depth: Option<i32>,
     ) -> Result<Self, RenderError> {
         let depth = match self {
             Integrator::Whitted { max_depth } => max_depth as i32,
             Integrator::Path { max_depth, .. } => max_depth,
         };
-        let mut it = match name {
+        let mut it = match kind {
             None => self,
-            Some(n) if n == self.name() => self,
-            Some("whitted") => Integrator::whitted(),
-            Some("path") => Integrator::default().with_max_depth(depth),
-            Some(other) => {
-                return Err(RenderError::invalid("integrator", other, "whitted or path"));
-            }
+            Some(k) if k == self.kind() => self,
+            Some(IntegratorKind::Whitted) => Integrator::whitted(),
+            Some(IntegratorKind::Path) => Integrator::default().with_max_depth(depth),
         };
         if let Some(d) = max_depth {
             if d < -1 || d == 0 {

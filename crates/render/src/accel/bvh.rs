@@ -2,7 +2,7 @@
 //! and traversed closest-first.
 //!
 //! The BVH knows only primitive bounds and centroids; intersection is a closure, so the same structure
-//! serves triangles, analytic shapes or anything else (see [`crate::accel::Geometry`]).
+//! serves triangles, analytic shapes or anything else (see [`super::Geometry`]).
 //!
 //! * **Build**: top-down, binned SAH (Wald 2007; pbrt-v4 §7.3.2) with [`SAH_BINS`] bins on all three
 //!   axes, leaf/split decided by the SAH cost, at most [`MAX_LEAF_PRIMS`] primitives per leaf. Large
@@ -17,7 +17,15 @@
 
 use glam::{Vec3, Vec3A};
 
-use crate::geometry::{Aabb, Ray, gamma};
+use crate::core::{Aabb, Ray, gamma};
+
+/// `rayon::join` with the `parallel` feature, else both closures in turn on this thread.
+#[cfg(feature = "parallel")]
+use rayon::join;
+#[cfg(not(feature = "parallel"))]
+fn join<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
+    (a(), b())
+}
 
 /// Number of SAH bins per axis.
 pub const SAH_BINS: usize = 16;
@@ -246,7 +254,44 @@ impl Bvh {
     /// As [`Bvh::traverse`], but the closure receives the *slot* (position in
     /// [`Bvh::prim_indices`]), for callers that store primitive data in slot order.
     #[inline]
-    pub fn traverse_slots<F>(&self, ray: &Ray, t_max: f32, mut intersect: F) -> Option<(usize, f32)>
+    pub fn traverse_slots<F>(&self, ray: &Ray, t_max: f32, intersect: F) -> Option<(usize, f32)>
+    where
+        F: FnMut(usize, &Ray, f32) -> Option<f32>,
+    {
+        self.traverse_core::<false, F>(ray, t_max, intersect)
+    }
+
+    /// Any hit within `t_max` (for shadow rays): stops at the first primitive for which
+    /// `hit(prim, ray, t_max)` is true.
+    #[inline]
+    pub fn any_hit<F>(&self, ray: &Ray, t_max: f32, mut hit: F) -> bool
+    where
+        F: FnMut(u32, &Ray, f32) -> bool,
+    {
+        let idx = &self.prim_indices;
+        self.any_hit_slots(ray, t_max, |slot, r, t| hit(idx[slot], r, t))
+    }
+
+    /// As [`Bvh::any_hit`], with slots instead of primitive ids.
+    #[inline]
+    pub fn any_hit_slots<F>(&self, ray: &Ray, t_max: f32, mut hit: F) -> bool
+    where
+        F: FnMut(usize, &Ray, f32) -> bool,
+    {
+        self.traverse_core::<true, _>(ray, t_max, |slot, r, t| hit(slot, r, t).then_some(t))
+            .is_some()
+    }
+
+    /// The one traversal loop for closest and any hit. `intersect(slot, ray, t)` returns the distance of
+    /// a hit closer than `t`. With `ANY` the first hit ends the traversal; otherwise the closest wins, the
+    /// nearer child is visited first and stack entries beyond the closest hit so far are skipped.
+    #[inline(always)]
+    fn traverse_core<const ANY: bool, F>(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        mut intersect: F,
+    ) -> Option<(usize, f32)>
     where
         F: FnMut(usize, &Ray, f32) -> Option<f32>,
     {
@@ -264,6 +309,7 @@ impl Bvh {
                 let first = node.offset as usize;
                 for slot in first..first + node.count as usize {
                     match intersect(slot, ray, best_t) {
+                        Some(t) if ANY => return Some((slot, t)),
                         Some(t) if t < best_t => {
                             best_t = t;
                             best = Some(slot);
@@ -293,7 +339,8 @@ impl Bvh {
                     (None, None) => {}
                 }
             }
-            // Pop the next node whose entry distance still lies before the closest hit.
+            // Pop the next node whose entry distance still lies before the closest hit (always, for
+            // any-hit: best_t stays t_max).
             loop {
                 if sp == 0 {
                     return best.map(|s| (s, best_t));
@@ -305,73 +352,6 @@ impl Bvh {
                     break;
                 }
             }
-        }
-    }
-
-    /// Any hit within `t_max` (for shadow rays): stops at the first primitive for which
-    /// `hit(prim, ray, t_max)` is true.
-    #[inline]
-    pub fn any_hit<F>(&self, ray: &Ray, t_max: f32, mut hit: F) -> bool
-    where
-        F: FnMut(u32, &Ray, f32) -> bool,
-    {
-        let idx = &self.prim_indices;
-        self.any_hit_slots(ray, t_max, |slot, r, t| hit(idx[slot], r, t))
-    }
-
-    /// As [`Bvh::any_hit`], with slots instead of primitive ids.
-    #[inline]
-    pub fn any_hit_slots<F>(&self, ray: &Ray, t_max: f32, mut hit: F) -> bool
-    where
-        F: FnMut(usize, &Ray, f32) -> bool,
-    {
-        let pairs = &self.pairs[..];
-        let Some(root) = pairs.first().map(|p| &p.0[0]) else {
-            return false;
-        };
-        let rd = RayBoxData::new(ray);
-        if rd.hit(root, t_max).is_none() {
-            return false;
-        }
-        let mut stack = [0u32; STACK_SIZE];
-        let mut sp = 0usize;
-        let mut node = root;
-        loop {
-            if node.count > 0 {
-                let first = node.offset as usize;
-                for slot in first..first + node.count as usize {
-                    if hit(slot, ray, t_max) {
-                        return true;
-                    }
-                }
-            } else {
-                let c = node.offset as usize;
-                let [l, r] = &pairs[c >> 1].0;
-                match (rd.hit(l, t_max), rd.hit(r, t_max)) {
-                    (Some(tl), Some(tr)) => {
-                        let (near, far) = if tl <= tr { (l, c + 1) } else { (r, c) };
-                        stack[sp] = far as u32;
-                        sp += 1;
-                        node = near;
-                        continue;
-                    }
-                    (Some(_), None) => {
-                        node = l;
-                        continue;
-                    }
-                    (None, Some(_)) => {
-                        node = r;
-                        continue;
-                    }
-                    (None, None) => {}
-                }
-            }
-            if sp == 0 {
-                return false;
-            }
-            sp -= 1;
-            let n = stack[sp] as usize;
-            node = &pairs[n >> 1].0[n & 1];
         }
     }
 }
@@ -445,7 +425,7 @@ fn build_rec(input: &BuildInput, idx: &mut [u32], base: usize, depth: usize) -> 
     }
     let (l, r) = idx.split_at_mut(mid);
     let (left, right) = if n > PARALLEL_THRESHOLD {
-        rayon::join(
+        join(
             || build_rec(input, l, base, depth + 1),
             || build_rec(input, r, base + mid, depth + 1),
         )

@@ -7,10 +7,12 @@
 
 use glam::Vec3;
 
+pub mod bvh;
+
 use crate::RenderError;
-use crate::bvh::Bvh;
-use crate::geometry::{Aabb, Ray, SurfaceHit};
+use crate::core::{Aabb, Ray, SurfaceHit};
 use crate::shape::{Shape, TriangleRay, intersect_triangle};
+use bvh::Bvh;
 
 /// A primitive in slot order.
 #[derive(Clone, Copy, Debug)]

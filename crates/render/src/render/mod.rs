@@ -1,10 +1,12 @@
-//! The parallel render loop, generic over the integrator.
+//! The one entry point: a [`RenderJob`] (scene, integrator, settings: crop, sample range, seed,
+//! threads) that the CLI, Python and the Ray driver all run, and the render loop under it,
+//! [`render_with`], generic over the radiance estimate (the film tests drive it with synthetic ones).
 //!
-//! [`render`] visits every pixel `(x, y)` of the crop and every sample index `s` of the sample range:
+//! [`render_with`] visits every pixel `(x, y)` of the crop and every sample index `s` of the sample range:
 //!
 //! 1. `sampler = Sampler::new(seed, x, y, s)`;
 //! 2. film point `(x + ½, y + ½) + filter.sample(sampler.next_2d())` (filter importance sampling,
-//!    see [`crate::filter`]);
+//!    see [`crate::film::filter`]);
 //! 3. lens point `sampler.next_2d()`; camera ray (counted as one ray);
 //! 4. `radiance(&ray, t_max, &mut sampler, &mut rays)`; the integrator adds the rays it traces;
 //! 5. a result with a NaN, infinite or negative component is **dropped**: zero is added, the sample
@@ -19,22 +21,27 @@
 //! disjoint ranges merge into exactly the `0..spp` film.
 //!
 //! A progress bar (samples done, rate, ETA) is drawn on stderr when `progress` is set and stderr is a
-//! terminal (indicatif's `ProgressDrawTarget::stderr()` hides itself otherwise).
+//! terminal (`progress.rs`, the `progress` feature). Without the `parallel` feature tiles are rendered
+//! in turn on the calling thread (same bits).
+
+mod progress;
 
 use std::fmt;
 use std::ops::Range;
-use std::time::Instant;
 
 use glam::Vec2;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+#[cfg(feature = "parallel")]
 use rayon::prelude::*;
 
 use crate::camera::{Camera, MAX_RESOLUTION};
-use crate::film::{Film, check_crop};
-use crate::filter::Filter;
-use crate::geometry::Ray;
+use crate::core::Ray;
+use crate::core::clock::Stopwatch;
+use crate::film::{Film, Filter, check_crop};
+use crate::integrator::{Integrator, IntegratorKind};
 use crate::sampling::Sampler;
+use crate::scene::Scene;
 use crate::{Color, RenderError};
+use progress::Progress;
 
 /// The largest accepted samples per pixel (2²⁰).
 pub const MAX_SPP: u32 = 1 << 20;
@@ -155,7 +162,7 @@ fn validate(
 /// determinism guarantee. Errors on invalid settings (crop outside the image or empty, empty sample
 /// range or one beyond `spp`, `spp` outside `1..=2²⁰`, zero threads, bad filter) or when the thread pool
 /// cannot start.
-pub fn render<F>(
+pub fn render_with<F>(
     camera: &Camera,
     settings: &RenderSettings,
     radiance: F,
@@ -164,7 +171,7 @@ where
     F: Fn(&Ray, f32, &mut Sampler, &mut u64) -> Color + Sync,
 {
     let (crop, samples) = validate(camera, settings)?;
-    let start = Instant::now();
+    let start = Stopwatch::start();
     let (w, h) = (camera.width(), camera.height());
 
     let mut tiles = Vec::new();
@@ -181,17 +188,7 @@ where
     let per_pixel = u64::from(samples.end - samples.start);
     let total = u64::from(crop[2] - crop[0]) * u64::from(crop[3] - crop[1]) * per_pixel;
 
-    let bar = if settings.progress {
-        let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
-        if let Ok(style) = ProgressStyle::with_template(
-            "{elapsed_precise} [{wide_bar}] {percent:>3}% {human_pos}/{human_len} samples, ETA {eta}",
-        ) {
-            bar.set_style(style.progress_chars("=> "));
-        }
-        bar
-    } else {
-        ProgressBar::hidden()
-    };
+    let bar = Progress::new(total, settings.progress);
 
     let filter = settings.filter;
     let seed = settings.seed;
@@ -227,23 +224,31 @@ where
         }
         Ok((film, rays, nonfinite))
     };
-    let work = || {
-        tiles
-            .par_iter()
-            .map(render_tile)
-            .collect::<Result<Vec<_>, RenderError>>()
+    #[cfg(feature = "parallel")]
+    let results = {
+        let work = || {
+            tiles
+                .par_iter()
+                .map(render_tile)
+                .collect::<Result<Vec<_>, RenderError>>()
+        };
+        match settings.threads {
+            Some(n) => rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| RenderError::ThreadPool {
+                    message: e.to_string(),
+                })?
+                .install(work),
+            None => work(),
+        }
     };
-    let results = match settings.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| RenderError::ThreadPool {
-                message: e.to_string(),
-            })?
-            .install(work),
-        None => work(),
-    };
-    bar.finish_and_clear();
+    #[cfg(not(feature = "parallel"))]
+    let results = tiles
+        .iter()
+        .map(render_tile)
+        .collect::<Result<Vec<_>, RenderError>>();
+    bar.finish();
     let results = results?;
 
     let mut film = Film::new(w, h, crop)?;
@@ -257,6 +262,96 @@ where
         stats.nonfinite += nonfinite;
     }
     film.set_provenance(seed, samples);
-    stats.seconds = start.elapsed().as_secs_f64();
+    stats.seconds = start.seconds();
     Ok((film, stats))
+}
+
+/// What a user may override of a scene's own integrator and settings (the CLI's flags, Python's keyword
+/// arguments); `None` keeps the scene's value.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overrides {
+    /// Switch integrator (with its defaults, keeping the path depth when switching to `path`).
+    pub integrator: Option<IntegratorKind>,
+    /// Maximum depth (Mitsuba's convention: −1 unbounded, ≥ 1).
+    pub max_depth: Option<i32>,
+    /// Samples per pixel of the full estimator.
+    pub spp: Option<u32>,
+    /// The render seed.
+    pub seed: Option<u64>,
+    /// Window `[x0, y0, x1, y1)`.
+    pub crop: Option<[u32; 4]>,
+    /// Sample indices to take.
+    pub samples: Option<Range<u32>>,
+    /// Worker threads.
+    pub threads: Option<usize>,
+    /// Draw a progress bar.
+    pub progress: Option<bool>,
+}
+
+/// One render: a scene, the integrator and the settings (crop, sample range, seed, threads). The CLI,
+/// Python and the Ray driver all render through [`RenderJob::run`].
+#[derive(Clone, Debug)]
+pub struct RenderJob<'a> {
+    /// The scene.
+    pub scene: &'a Scene,
+    /// The integrator (the scene's unless overridden).
+    pub integrator: Integrator,
+    /// What to render (the scene's defaults unless overridden).
+    pub settings: RenderSettings,
+}
+
+impl<'a> RenderJob<'a> {
+    /// The scene with its own integrator and settings.
+    pub fn new(scene: &'a Scene) -> Self {
+        RenderJob {
+            scene,
+            integrator: scene.integrator,
+            settings: scene.settings.clone(),
+        }
+    }
+
+    /// The scene with its own integrator and the given settings.
+    pub fn with_settings(scene: &'a Scene, settings: RenderSettings) -> Self {
+        RenderJob {
+            scene,
+            integrator: scene.integrator,
+            settings,
+        }
+    }
+
+    /// The job after a user's overrides; errors on an invalid `max_depth` (the settings are checked
+    /// when the job runs).
+    pub fn overrides(mut self, o: &Overrides) -> Result<Self, RenderError> {
+        self.integrator = self.integrator.with_overrides(o.integrator, o.max_depth)?;
+        let s = &mut self.settings;
+        if let Some(spp) = o.spp {
+            s.spp = spp;
+        }
+        if let Some(seed) = o.seed {
+            s.seed = seed;
+        }
+        if o.crop.is_some() {
+            s.crop = o.crop;
+        }
+        if o.samples.is_some() {
+            s.samples = o.samples.clone();
+        }
+        if o.threads.is_some() {
+            s.threads = o.threads;
+        }
+        if let Some(p) = o.progress {
+            s.progress = p;
+        }
+        Ok(self)
+    }
+
+    /// Renders: the film of the crop and sample range, and what it cost.
+    pub fn run(&self) -> Result<(Film, RenderStats), RenderError> {
+        let (scene, integrator) = (self.scene, self.integrator);
+        render_with(
+            &scene.camera,
+            &self.settings,
+            |ray, t_max, sampler, rays| integrator.radiance(scene, ray, t_max, sampler, rays),
+        )
+    }
 }

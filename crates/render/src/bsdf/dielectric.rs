@@ -1,9 +1,8 @@
 //! A smooth dielectric boundary (glass, water): the paper's reflection (13), refraction (22), TIR (24)
 //! and Fresnel weights (29a, 30, 32), all from one [`Interface`] per hit (Mitsuba's `dielectric`).
 
-use super::{Branch, BsdfSample, shading_normal};
+use super::{BsdfContext, BsdfFlags, BsdfSample, LocalHit, TransportMode};
 use crate::Color;
-use crate::geometry::SurfaceHit;
 use glam::Vec3;
 use snell_optics::{FresnelModel, Interface, orient};
 
@@ -47,11 +46,11 @@ impl Dielectric {
     }
 
     /// The paper's "very important concept": the side the ray arrives on (decided by the geometric
-    /// normal) fixes which index is η1, and the shading normal is flipped to that side.
-    fn orient(&self, d: Vec3, hit: &SurfaceHit) -> Oriented {
-        let o = orient(hit.ng, d, self.ext_ior, self.int_ior);
-        let ns = shading_normal(hit);
-        let n = if o.entering { ns } else { -ns };
+    /// normal) fixes which index is η1, and the shading normal (+z) is flipped to that side.
+    fn orient(&self, h: &LocalHit) -> Oriented {
+        let d = -h.wo;
+        let o = orient(h.ng, d, self.ext_ior, self.int_ior);
+        let n = if o.entering { Vec3::Z } else { -Vec3::Z };
         Oriented {
             n,
             it: Interface::from_directions(d, n, o.eta1, o.eta2),
@@ -69,9 +68,9 @@ impl Dielectric {
 
     /// Whether `wi` leaves on the side expected for reflection (`same_side`) or refraction: with
     /// interpolated shading normals a direction can end up on the wrong side of the real surface.
-    fn valid_side(d: Vec3, wi: Vec3, hit: &SurfaceHit, reflected: bool) -> bool {
-        let before = d.dot(hit.ng);
-        let after = wi.dot(hit.ng);
+    fn valid_side(h: &LocalHit, wi: Vec3, reflected: bool) -> bool {
+        let before = -h.wo.dot(h.ng);
+        let after = wi.dot(h.ng);
         if reflected {
             before * after < 0.0
         } else {
@@ -79,50 +78,54 @@ impl Dielectric {
         }
     }
 
-    pub(crate) fn sample(&self, d: Vec3, hit: &SurfaceHit, u1: f32) -> Option<BsdfSample> {
-        let Oriented { n, it } = self.orient(d, hit);
+    /// Chooses reflection (probability R) or refraction (1 − R) with `u1` when the context allows both,
+    /// as Mitsuba's `dielectric`; when it allows one, that one with probability 1 and weight R or T.
+    pub(super) fn sample(&self, ctx: &BsdfContext, h: &LocalHit, u1: f32) -> Option<BsdfSample> {
+        let (has_r, has_t) = (
+            ctx.allows(BsdfFlags::DELTA_REFLECTION),
+            ctx.allows(BsdfFlags::DELTA_TRANSMISSION),
+        );
+        let Oriented { n, it } = self.orient(h);
+        let d = -h.wo;
         let r = self.reflectance(&it);
-        let refracted = if u1 < r { None } else { it.refract(d, n) };
+        let reflect = match (has_r, has_t) {
+            (true, true) => u1 < r,
+            (true, false) => true,
+            (false, true) => false,
+            (false, false) => return None,
+        };
+        let refracted = if reflect {
+            None
+        } else {
+            Some(it.refract(d, n)?)
+        };
+        let both = has_r && has_t;
         let s = match refracted {
             None => BsdfSample {
                 wi: it.reflect(d, n),
-                weight: self.specular_reflectance,
-                pdf: r,
-                delta: true,
+                weight: self.specular_reflectance * if both { 1.0 } else { r },
+                pdf: if both { r } else { 1.0 },
+                lobe: BsdfFlags::DELTA_REFLECTION,
                 eta: 1.0,
             },
-            Some(t) => BsdfSample {
-                wi: t,
-                // Radiance is not invariant across the boundary: it scales by (η1/η2)².
-                weight: self.specular_transmittance * (it.eta * it.eta),
-                pdf: 1.0 - r,
-                delta: true,
-                eta: 1.0 / it.eta,
-            },
+            Some(t) => {
+                // Radiance is not invariant across the boundary: it scales by (η1/η2)²; importance
+                // is not scaled.
+                let scale = match ctx.mode {
+                    TransportMode::Radiance => it.eta * it.eta,
+                    TransportMode::Importance => 1.0,
+                };
+                BsdfSample {
+                    wi: t,
+                    weight: self.specular_transmittance
+                        * (scale * if both { 1.0 } else { 1.0 - r }),
+                    pdf: if both { 1.0 - r } else { 1.0 },
+                    lobe: BsdfFlags::DELTA_TRANSMISSION,
+                    eta: 1.0 / it.eta,
+                }
+            }
         };
-        Self::valid_side(d, s.wi, hit, refracted.is_none()).then_some(s)
-    }
-
-    pub(crate) fn branches(&self, d: Vec3, hit: &SurfaceHit) -> Vec<Branch> {
-        let Oriented { n, it } = self.orient(d, hit);
-        let r = self.reflectance(&it);
-        let mut out = Vec::with_capacity(2);
-        let wr = it.reflect(d, n);
-        if r > 0.0 && Self::valid_side(d, wr, hit, true) {
-            out.push(Branch {
-                wi: wr,
-                weight: self.specular_reflectance * r,
-            });
-        }
-        if let Some(t) = it.refract(d, n)
-            && r < 1.0
-            && Self::valid_side(d, t, hit, false)
-        {
-            out.push(Branch {
-                wi: t,
-                weight: self.specular_transmittance * ((1.0 - r) * it.eta * it.eta),
-            });
-        }
-        out
+        let ok = both || s.weight.max_element() > 0.0;
+        (ok && Self::valid_side(h, s.wi, refracted.is_none())).then_some(s)
     }
 }

@@ -1,9 +1,8 @@
 //! Smooth conductors: a perfect mirror, or a metal with a complex index η + iκ per RGB channel whose
 //! reflectance is the exact conductor Fresnel equation (Mitsuba's `conductor`).
 
-use super::{Branch, BsdfSample, shading_normal};
+use super::{BsdfContext, BsdfFlags, BsdfSample, LocalHit};
 use crate::Color;
-use crate::geometry::SurfaceHit;
 use glam::Vec3;
 use snell_optics::{Interface, conductor_reflectance};
 
@@ -46,33 +45,22 @@ impl Conductor {
         r * self.specular_reflectance
     }
 
-    /// The mirror direction and its weight, or `None` seen from the back.
-    fn reflect(&self, d: Vec3, hit: &SurfaceHit) -> Option<(Vec3, Color)> {
-        if d.dot(hit.ng) >= 0.0 {
+    /// The mirror direction and its weight, or `None` seen from the back or when the context excludes
+    /// reflection.
+    pub(super) fn sample(&self, ctx: &BsdfContext, h: &LocalHit) -> Option<BsdfSample> {
+        if !(ctx.allows(BsdfFlags::DELTA_REFLECTION) && h.front()) {
             return None; // one-sided, as in Mitsuba
         }
-        let n = shading_normal(hit);
         // The indices do not matter for the direction (13) and cos θi; the conductor supplies R.
-        let it = Interface::from_directions(d, n, 1.0, 1.0);
-        let wi = it.reflect(d, n);
-        (wi.dot(hit.ng) > 0.0).then(|| (wi, self.reflectance(it.cos_theta_i)))
-    }
-
-    pub(crate) fn sample(&self, d: Vec3, hit: &SurfaceHit) -> Option<BsdfSample> {
-        let (wi, weight) = self.reflect(d, hit)?;
-        Some(BsdfSample {
+        let d = -h.wo;
+        let it = Interface::from_directions(d, Vec3::Z, 1.0, 1.0);
+        let wi = it.reflect(d, Vec3::Z);
+        (wi.dot(h.ng) > 0.0).then(|| BsdfSample {
             wi,
-            weight,
+            weight: self.reflectance(it.cos_theta_i),
             pdf: 1.0,
-            delta: true,
+            lobe: BsdfFlags::DELTA_REFLECTION,
             eta: 1.0,
         })
-    }
-
-    pub(crate) fn branches(&self, d: Vec3, hit: &SurfaceHit) -> Vec<Branch> {
-        self.reflect(d, hit)
-            .map(|(wi, weight)| Branch { wi, weight })
-            .into_iter()
-            .collect()
     }
 }

@@ -1,0 +1,297 @@
+//! BSDFs: how light scatters where a ray meets a surface, in the spirit of Mitsuba 3's `BSDF` and
+//! pbrt-v4's `BxDF`.
+//!
+//! # The interface
+//!
+//! Every BSDF works in the **local shading frame** of the hit ([`crate::core::Frame`]: tangent `s`
+//! along ∂p/∂u, `t`, shading normal `n` = +z), on a pair of unit directions that both point *away*
+//! from the surface:
+//!
+//! - `wo`: towards where the ray came from (the viewer, for radiance);
+//! - `wi`: the other direction (towards the light, or the next ray).
+//!
+//! [`Bsdf::sample`] picks `wi` given `wo`; [`Bsdf::eval`] returns f · |cos θi|; [`Bsdf::pdf`] the
+//! solid-angle density with which `sample` picks `wi`. [`Bsdf::flags`] names the lobes a BSDF has
+//! ([`BsdfFlags`]: delta, glossy or diffuse; reflection or transmission), and a [`BsdfContext`]
+//! restricts which lobes `sample`/`eval`/`pdf` may use, which is how the Whitted integrator follows each
+//! delta lobe in turn through the same `sample` the path tracer calls.
+//!
+//! The optics core uses the paper's convention at a boundary: the incident `i` travels *towards* the
+//! surface, so `i = −wo`, and the normal is on the side of η1. Each BSDF converts once, here, and takes
+//! its reflection (13), refraction (22) and Fresnel weights (29a, 30, 32) from one
+//! [`snell_optics::Interface`] per hit.
+//!
+//! As in Mitsuba 3, `diffuse` and `conductor` are one-sided: seen from the back (against the
+//! geometric normal) they are black; wrap them in [`TwoSided`] to use both sides. Dielectrics are
+//! two-sided by nature: the side decides which index is η1.
+//!
+//! Files: `mod.rs` the interface and the [`Bsdf`] enum; one file per BSDF. Must not know: shapes,
+//! lights, integrators, files.
+
+mod conductor;
+mod dielectric;
+mod diffuse;
+mod thin;
+mod twosided;
+
+pub use conductor::Conductor;
+pub use dielectric::Dielectric;
+pub use diffuse::Diffuse;
+pub use thin::ThinDielectric;
+pub use twosided::TwoSided;
+
+use crate::Color;
+use crate::core::SurfaceHit;
+use glam::{Vec2, Vec3};
+use std::ops::{BitAnd, BitOr};
+
+/// A set of lobes: what a BSDF has, what a [`BsdfContext`] allows, or which lobe a sample came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub struct BsdfFlags(u8);
+
+impl BsdfFlags {
+    /// No lobe.
+    pub const NONE: BsdfFlags = BsdfFlags(0);
+    /// Perfectly specular reflection (a mirror, the reflected ray of smooth glass).
+    pub const DELTA_REFLECTION: BsdfFlags = BsdfFlags(1);
+    /// Perfectly specular transmission (the refracted ray of smooth glass).
+    pub const DELTA_TRANSMISSION: BsdfFlags = BsdfFlags(2);
+    /// Glossy (rough, microfacet) reflection.
+    pub const GLOSSY_REFLECTION: BsdfFlags = BsdfFlags(4);
+    /// Glossy (rough, microfacet) transmission.
+    pub const GLOSSY_TRANSMISSION: BsdfFlags = BsdfFlags(8);
+    /// Diffuse reflection.
+    pub const DIFFUSE_REFLECTION: BsdfFlags = BsdfFlags(16);
+    /// Diffuse transmission.
+    pub const DIFFUSE_TRANSMISSION: BsdfFlags = BsdfFlags(32);
+    /// Every reflection lobe.
+    pub const REFLECTION: BsdfFlags = BsdfFlags(1 | 4 | 16);
+    /// Every transmission lobe.
+    pub const TRANSMISSION: BsdfFlags = BsdfFlags(2 | 8 | 32);
+    /// Every delta lobe.
+    pub const DELTA: BsdfFlags = BsdfFlags(1 | 2);
+    /// Every glossy lobe.
+    pub const GLOSSY: BsdfFlags = BsdfFlags(4 | 8);
+    /// Every diffuse lobe.
+    pub const DIFFUSE: BsdfFlags = BsdfFlags(16 | 32);
+    /// Every lobe with a density (glossy or diffuse): what light sampling can reach.
+    pub const SMOOTH: BsdfFlags = BsdfFlags(4 | 8 | 16 | 32);
+    /// Every lobe.
+    pub const ALL: BsdfFlags = BsdfFlags(63);
+
+    /// Whether every lobe of `other` is in `self`.
+    #[inline]
+    pub fn contains(self, other: BsdfFlags) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// Whether `self` and `other` share a lobe.
+    #[inline]
+    pub fn intersects(self, other: BsdfFlags) -> bool {
+        self.0 & other.0 != 0
+    }
+
+    /// Whether there is no lobe.
+    #[inline]
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// Whether every lobe is a delta lobe (and there is one).
+    #[inline]
+    pub fn is_delta(self) -> bool {
+        !self.is_empty() && BsdfFlags::DELTA.contains(self)
+    }
+}
+
+impl BitOr for BsdfFlags {
+    type Output = BsdfFlags;
+    #[inline]
+    fn bitor(self, rhs: BsdfFlags) -> BsdfFlags {
+        BsdfFlags(self.0 | rhs.0)
+    }
+}
+
+impl BitAnd for BsdfFlags {
+    type Output = BsdfFlags;
+    #[inline]
+    fn bitand(self, rhs: BsdfFlags) -> BsdfFlags {
+        BsdfFlags(self.0 & rhs.0)
+    }
+}
+
+/// What a path carries: radiance (traced from the camera) or importance (traced from the lights).
+/// Transmitted radiance is scaled by (η1/η2)²; importance is not.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum TransportMode {
+    /// Camera paths.
+    #[default]
+    Radiance,
+    /// Light paths (a particle tracer).
+    Importance,
+}
+
+/// How a BSDF query is made: the transport mode and the lobes it may use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BsdfContext {
+    /// Radiance or importance.
+    pub mode: TransportMode,
+    /// The lobes that may be sampled or evaluated.
+    pub lobes: BsdfFlags,
+}
+
+impl Default for BsdfContext {
+    /// Radiance, every lobe.
+    fn default() -> Self {
+        BsdfContext {
+            mode: TransportMode::Radiance,
+            lobes: BsdfFlags::ALL,
+        }
+    }
+}
+
+impl BsdfContext {
+    /// Radiance transport restricted to `lobes`.
+    pub fn only(lobes: BsdfFlags) -> Self {
+        BsdfContext {
+            mode: TransportMode::Radiance,
+            lobes,
+        }
+    }
+
+    /// Whether `lobe` may be used.
+    #[inline]
+    pub fn allows(&self, lobe: BsdfFlags) -> bool {
+        self.lobes.intersects(lobe)
+    }
+}
+
+/// A hit as a BSDF sees it: everything in the local shading frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalHit {
+    /// Unit direction towards where the ray came from.
+    pub wo: Vec3,
+    /// The unit geometric normal (towards the shape's outside), in the shading frame: it decides
+    /// which side the ray is on, and catches directions the shading normal would let leak.
+    pub ng: Vec3,
+    /// Surface parameterisation, for textures.
+    pub uv: Vec2,
+}
+
+impl LocalHit {
+    /// The hit seen from a ray that travelled along the world direction `d` (towards the surface).
+    #[inline]
+    pub fn new(hit: &SurfaceHit, d: Vec3) -> Self {
+        LocalHit {
+            wo: hit.shading.to_local(-d),
+            ng: hit.shading.to_local(hit.ng),
+            uv: hit.uv,
+        }
+    }
+
+    /// The same hit mirrored through the tangent plane (z negated), as seen from the other side.
+    #[inline]
+    pub fn flipped(&self) -> Self {
+        LocalHit {
+            wo: flip_z(self.wo),
+            ng: flip_z(self.ng),
+            uv: self.uv,
+        }
+    }
+
+    /// Whether the ray arrived on the front of the geometric surface.
+    #[inline]
+    pub fn front(&self) -> bool {
+        self.wo.dot(self.ng) > 0.0
+    }
+}
+
+#[inline]
+fn flip_z(v: Vec3) -> Vec3 {
+    Vec3::new(v.x, v.y, -v.z)
+}
+
+/// One direction chosen by [`Bsdf::sample`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BsdfSample {
+    /// The new direction, in the local frame, pointing away from the surface.
+    pub wi: Vec3,
+    /// f · |cos θi| / pdf: what the path throughput is multiplied by.
+    pub weight: Color,
+    /// The solid-angle pdf of `wi`; for a delta lobe the discrete probability of choosing it.
+    pub pdf: f32,
+    /// The lobe `wi` was sampled from (one flag).
+    pub lobe: BsdfFlags,
+    /// η2/η1 when the ray was refracted into the other medium, 1 otherwise; a path's product of these,
+    /// squared, undoes the (η1/η2)² radiance scaling so Russian roulette is not skewed by it.
+    pub eta: f32,
+}
+
+impl BsdfSample {
+    /// Whether the sample came from a delta lobe (no density: MIS does not apply).
+    #[inline]
+    pub fn is_delta(&self) -> bool {
+        self.lobe.is_delta()
+    }
+}
+
+/// A surface's scattering model. Matches over it are exhaustive, so a new kind is a compile error
+/// everywhere it must be handled.
+#[derive(Clone, Debug)]
+pub enum Bsdf {
+    /// Lambertian reflection.
+    Diffuse(Diffuse),
+    /// A perfect mirror, or a smooth metal with a complex index per RGB channel.
+    Conductor(Conductor),
+    /// A smooth boundary between two dielectrics (glass, water) with a chosen Fresnel model.
+    Dielectric(Dielectric),
+    /// A thin pane: reflection and straight transmission with the interreflections summed.
+    ThinDielectric(ThinDielectric),
+    /// One BSDF on the front and one (possibly the same) on the back, normals flipped on the back.
+    TwoSided(TwoSided),
+}
+
+impl Bsdf {
+    /// The lobes this BSDF has.
+    pub fn flags(&self) -> BsdfFlags {
+        match self {
+            Bsdf::Diffuse(_) => BsdfFlags::DIFFUSE_REFLECTION,
+            Bsdf::Conductor(_) => BsdfFlags::DELTA_REFLECTION,
+            Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => {
+                BsdfFlags::DELTA_REFLECTION | BsdfFlags::DELTA_TRANSMISSION
+            }
+            Bsdf::TwoSided(m) => m.flags(),
+        }
+    }
+
+    /// Samples `wi` for the hit `h`, with random numbers `u1` (lobe choice) and `u2` (direction).
+    /// `None` when the path ends (black, absorbed, grazing, a lobe the context excludes, or a zero pdf):
+    /// never a NaN weight.
+    pub fn sample(&self, ctx: &BsdfContext, h: &LocalHit, u1: f32, u2: Vec2) -> Option<BsdfSample> {
+        match self {
+            Bsdf::Diffuse(m) => m.sample(ctx, h, u2),
+            Bsdf::Conductor(m) => m.sample(ctx, h),
+            Bsdf::Dielectric(m) => m.sample(ctx, h, u1),
+            Bsdf::ThinDielectric(m) => m.sample(ctx, h, u1),
+            Bsdf::TwoSided(m) => m.sample(ctx, h, u1, u2),
+        }
+    }
+
+    /// f · |cos θi| for light arriving from `wi` and leaving towards `h.wo` (zero for delta lobes).
+    pub fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
+        match self {
+            Bsdf::Diffuse(m) => m.eval(ctx, h, wi),
+            Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => Color::ZERO,
+            Bsdf::TwoSided(m) => m.eval(ctx, h, wi),
+        }
+    }
+
+    /// The solid-angle pdf with which [`Bsdf::sample`] picks `wi` (zero for delta lobes).
+    pub fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
+        match self {
+            Bsdf::Diffuse(m) => m.pdf(ctx, h, wi),
+            Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => 0.0,
+            Bsdf::TwoSided(m) => m.pdf(ctx, h, wi),
+        }
+    }
+}

@@ -1,0 +1,78 @@
+//! A thin dielectric pane (a window): both faces' reflections and the light bouncing between them are
+//! summed in closed form, and transmission passes straight through (Mitsuba's `thindielectric`).
+
+use super::{BsdfContext, BsdfFlags, BsdfSample, LocalHit};
+use crate::Color;
+use glam::Vec3;
+use snell_optics::{FresnelModel, Interface};
+
+/// A thin pane of a dielectric of index `int_ior` in a medium of index `ext_ior`.
+#[derive(Clone, Debug)]
+pub struct ThinDielectric {
+    /// Index of the pane.
+    pub int_ior: f32,
+    /// Index of the medium around it.
+    pub ext_ior: f32,
+    /// The Fresnel model of each face.
+    pub fresnel: FresnelModel,
+}
+
+impl ThinDielectric {
+    /// A pane with exact Fresnel.
+    pub fn new(int_ior: f32, ext_ior: f32) -> Self {
+        ThinDielectric {
+            int_ior,
+            ext_ior,
+            fresnel: FresnelModel::Exact,
+        }
+    }
+
+    /// Total reflectance of the pane at cos θi: with r of one face, R = r + (1−r)² r / (1 − r²),
+    /// the geometric series of interreflections, which simplifies to 2r / (1 + r).
+    pub fn reflectance(&self, cos_theta_i: f32) -> f32 {
+        let it = Interface::new(cos_theta_i, self.ext_ior, self.int_ior);
+        let r = if it.tir {
+            1.0
+        } else {
+            it.fresnel(self.fresnel).clamp(0.0, 1.0)
+        };
+        if r >= 1.0 { 1.0 } else { 2.0 * r / (1.0 + r) }
+    }
+
+    /// Reflection (probability R) or straight transmission (1 − R), chosen with `u1` when the context
+    /// allows both; when it allows one, that one with probability 1 and weight R or 1 − R. Either side
+    /// of the pane.
+    pub(super) fn sample(&self, ctx: &BsdfContext, h: &LocalHit, u1: f32) -> Option<BsdfSample> {
+        let (has_r, has_t) = (
+            ctx.allows(BsdfFlags::DELTA_REFLECTION),
+            ctx.allows(BsdfFlags::DELTA_TRANSMISSION),
+        );
+        let r = self.reflectance(h.wo.z.abs());
+        let both = has_r && has_t;
+        let reflect = match (has_r, has_t) {
+            (true, true) => u1 < r,
+            (true, false) => true,
+            (false, true) => false,
+            (false, false) => return None,
+        };
+        let s = if reflect {
+            BsdfSample {
+                // Mirror about the pane's plane (13): the local frame's z is the normal.
+                wi: snell_optics::reflect(-h.wo, Vec3::Z),
+                weight: Color::splat(if both { 1.0 } else { r }),
+                pdf: if both { r } else { 1.0 },
+                lobe: BsdfFlags::DELTA_REFLECTION,
+                eta: 1.0,
+            }
+        } else {
+            BsdfSample {
+                wi: -h.wo, // straight through: the pane's two refractions cancel
+                weight: Color::splat(if both { 1.0 } else { 1.0 - r }),
+                pdf: if both { 1.0 - r } else { 1.0 },
+                lobe: BsdfFlags::DELTA_TRANSMISSION,
+                eta: 1.0,
+            }
+        };
+        (both || s.weight.max_element() > 0.0).then_some(s)
+    }
+}
