@@ -27,7 +27,7 @@ fn showcase(c: &mut Criterion) {
         group.bench_function(format!("{threads}_threads"), |b| {
             b.iter(|| {
                 black_box(
-                    RenderJob::with_settings(&scene, (settings).clone())
+                    RenderJob::with_settings(&scene, settings.clone())
                         .run()
                         .expect("render"),
                 )

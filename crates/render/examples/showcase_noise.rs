@@ -23,7 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             seed,
             ..scene.settings.clone()
         };
-        let (film, stats) = RenderJob::with_settings(&scene, (s).clone()).run()?;
+        let (film, stats) = RenderJob::with_settings(&scene, s).run()?;
         println!("seed {seed}: {stats}");
         images.push(film.full_image());
     }

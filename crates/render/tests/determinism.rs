@@ -24,7 +24,7 @@ fn showcase_is_bit_identical_across_threads_crops_and_sample_ranges() {
         ..scene.settings.clone()
     };
     let run = |s: RenderSettings| {
-        let (film, stats) = RenderJob::with_settings(&scene, (s).clone()).run().unwrap();
+        let (film, stats) = RenderJob::with_settings(&scene, s).run().unwrap();
         assert_eq!(stats.nonfinite, 0);
         film
     };
@@ -87,7 +87,7 @@ fn showcase_renders_finite_with_both_integrators() {
             progress: false,
             ..scene.settings.clone()
         };
-        let (film, stats) = RenderJob::with_settings(&scene, (s).clone()).run().unwrap();
+        let (film, stats) = RenderJob::with_settings(&scene, s).run().unwrap();
         assert_eq!(stats.nonfinite, 0, "{}", integrator.name());
         let img = film.full_image();
         assert!(

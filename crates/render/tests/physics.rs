@@ -3,7 +3,7 @@
 use glam::{Affine3A, Quat, Vec3};
 use snell_optics::{FresnelModel, conductor_reflectance, r0};
 use snell_render::Color;
-use snell_render::bsdf::{Bsdf, Conductor, Dielectric, Diffuse};
+use snell_render::bsdf::{Bsdf, Conductor, Dielectric, Diffuse, TwoSided};
 use snell_render::camera::{Camera, FovAxis};
 use snell_render::film::Filter;
 use snell_render::integrator::Integrator;
@@ -37,7 +37,7 @@ fn settings(spp: u32) -> RenderSettings {
 }
 
 fn render(scene: &Scene, spp: u32) -> Vec<Color> {
-    let (film, stats) = RenderJob::with_settings(&scene, (settings(spp)).clone())
+    let (film, stats) = RenderJob::with_settings(scene, settings(spp))
         .run()
         .expect("render");
     assert_eq!(stats.nonfinite, 0, "non-finite samples");
@@ -336,11 +336,7 @@ fn whitted_mirror_shows_the_same_radiance() {
             crop: Some([4, 4, 5, 5]),
             ..settings(4)
         };
-        RenderJob::with_settings(&scene, (s).clone())
-            .run()
-            .unwrap()
-            .0
-            .to_rgb()[0]
+        RenderJob::with_settings(scene, s).run().unwrap().0.to_rgb()[0]
     };
     let direct = centre(&build(
         None,
@@ -539,4 +535,50 @@ fn sphere_light_direct_illumination_matches_closed_form() {
     // Looking down at the floor from beside the sphere, at a narrow field of view.
     let cam = camera(Vec3::new(0.0, 1.0, 0.6), Vec3::ZERO, Vec3::Y, 0.5, 8);
     assert_floor_under_emitter_reads(rho, sphere, l, cam, rho * l * (r / d) * (r / d));
+}
+
+/// The back of a `twosided` diffuse floor, lit by a point light below it and seen from below, reads
+/// ρ/π · I/h² under both integrators (the Whitted tracer once rendered it black, because its direct
+/// lighting looked at the unflipped hit); a one-sided diffuse floor stays black from the back.
+#[test]
+fn twosided_diffuse_back_is_lit_under_both_integrators() {
+    let (rho, intensity, h) = (0.5f32, 4.0f32, 2.0f32);
+    let expected = rho * std::f32::consts::FRAC_1_PI * intensity / (h * h);
+    let cam = camera(Vec3::new(0.0, -1.0, 0.0), Vec3::ZERO, Vec3::Z, 0.5, 8);
+    for integrator in [
+        Integrator::Path {
+            max_depth: 2,
+            rr_depth: 5,
+            hide_emitters: false,
+        },
+        Integrator::whitted(),
+    ] {
+        for twosided in [true, false] {
+            let mut b = SceneBuilder::new("twosided floor lit from below");
+            let diffuse = Bsdf::Diffuse(Diffuse::new(Color::splat(rho)));
+            let m = if twosided {
+                Bsdf::TwoSided(TwoSided::new(diffuse))
+            } else {
+                diffuse
+            };
+            let floor = b.material(m).unwrap();
+            b.shape(rect(Vec3::ZERO, Vec3::Y, 10.0), floor).unwrap();
+            b.light(Light::Point {
+                position: Vec3::new(0.0, -h, 0.0),
+                intensity: Color::splat(intensity),
+            })
+            .unwrap();
+            b.camera(cam.clone());
+            b.integrator(integrator);
+            let m = mean(&render(&b.build().unwrap(), 4));
+            let want = if twosided { expected } else { 0.0 };
+            for c in m.to_array() {
+                assert!(
+                    (c - want).abs() <= 0.01 * expected,
+                    "{} twosided={twosided}: back of the floor reads {c}, expected {want}",
+                    integrator.name()
+                );
+            }
+        }
+    }
 }

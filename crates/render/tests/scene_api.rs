@@ -47,11 +47,10 @@ fn degenerate_triangles_are_skipped_and_reported() {
     );
     let (_, stats) = RenderJob::with_settings(
         &scene,
-        (RenderSettings {
+        RenderSettings {
             spp: 1,
             ..RenderSettings::default()
-        })
-        .clone(),
+        },
     )
     .run()
     .unwrap();
@@ -100,11 +99,10 @@ fn bad_input_is_an_error_that_names_it() {
         err(
             RenderJob::with_settings(
                 &scene,
-                (RenderSettings {
+                RenderSettings {
                     spp,
                     ..RenderSettings::default()
-                })
-                .clone(),
+                },
             )
             .run()
             .unwrap_err(),

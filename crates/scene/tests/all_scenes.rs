@@ -22,7 +22,7 @@ fn every_example_scene_renders_finite() {
         for integrator in [scene.integrator, Integrator::whitted()] {
             scene.integrator = integrator;
             let settings = scene.settings.clone();
-            let (film, stats) = RenderJob::with_settings(&scene, (settings).clone())
+            let (film, stats) = RenderJob::with_settings(&scene, settings.clone())
                 .run()
                 .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert_eq!(

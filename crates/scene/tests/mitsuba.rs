@@ -81,7 +81,7 @@ fn compare(scene: &'static str) -> Figures {
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.integrator.name(), "path", "{scene}");
     let settings = s.settings.clone();
-    let (film, stats) = RenderJob::with_settings(&s, (settings).clone())
+    let (film, stats) = RenderJob::with_settings(&s, settings.clone())
         .run()
         .unwrap_or_else(|e| panic!("{scene}: {e}"));
     assert_eq!(stats.nonfinite, 0, "{scene}: non-finite samples");

@@ -189,12 +189,14 @@ impl LocalHit {
         }
     }
 
-    /// The same hit mirrored through the tangent plane (z negated), as seen from the other side.
+    /// The hit as the other side sees it: the surface's outside reversed (the geometric normal
+    /// negated), then everything mirrored through the tangent plane (z negated), so a ray that arrived
+    /// on the back arrives on the front. Directions map by the same mirror, `wi ↦ (x, y, −z)`.
     #[inline]
     pub fn flipped(&self) -> Self {
         LocalHit {
             wo: flip_z(self.wo),
-            ng: flip_z(self.ng),
+            ng: -flip_z(self.ng),
             uv: self.uv,
         }
     }
