@@ -26,6 +26,17 @@ const PATH_NO_RR: Integrator = Integrator::Path {
     hide_emitters: false,
 };
 
+/// Direct light only, two ways: path tracing to depth 2, and Whitted (which takes only direct light
+/// on diffuse surfaces).
+const DIRECT_ONLY: [Integrator; 2] = [
+    Integrator::Path {
+        max_depth: 2,
+        rr_depth: 5,
+        hide_emitters: false,
+    },
+    Integrator::Whitted { max_depth: 16 },
+];
+
 fn settings(spp: u32) -> RenderSettings {
     RenderSettings {
         spp,
@@ -425,14 +436,7 @@ fn area_light_direct_illumination_matches_closed_form() {
 /// A floor of albedo `rho`, lit only by `emitter` of radiance `l` and seen through `cam`, reads
 /// `expected` ± 1% with direct-only path tracing (max_depth 2) and with Whitted.
 fn assert_floor_under_emitter_reads(rho: f32, emitter: Shape, l: f32, cam: Camera, expected: f32) {
-    for integrator in [
-        Integrator::Path {
-            max_depth: 2,
-            rr_depth: 5,
-            hide_emitters: false,
-        },
-        Integrator::whitted(),
-    ] {
+    for integrator in DIRECT_ONLY {
         let mut b = SceneBuilder::new("floor under an emitter");
         let white = b
             .material(Bsdf::Diffuse(Diffuse::new(Color::splat(rho))))
@@ -545,14 +549,7 @@ fn twosided_diffuse_back_is_lit_under_both_integrators() {
     let (rho, intensity, h) = (0.5f32, 4.0f32, 2.0f32);
     let expected = rho * std::f32::consts::FRAC_1_PI * intensity / (h * h);
     let cam = camera(Vec3::new(0.0, -1.0, 0.0), Vec3::ZERO, Vec3::Z, 0.5, 8);
-    for integrator in [
-        Integrator::Path {
-            max_depth: 2,
-            rr_depth: 5,
-            hide_emitters: false,
-        },
-        Integrator::whitted(),
-    ] {
+    for integrator in DIRECT_ONLY {
         for twosided in [true, false] {
             let mut b = SceneBuilder::new("twosided floor lit from below");
             let diffuse = Bsdf::Diffuse(Diffuse::new(Color::splat(rho)));

@@ -1,7 +1,7 @@
 //! A smooth dielectric boundary (glass, water): the paper's reflection (13), refraction (22), TIR (24)
 //! and Fresnel weights (29a, 30, 32), all from one [`Interface`] per hit (Mitsuba's `dielectric`).
 
-use super::{BsdfContext, BsdfFlags, BsdfSample, LocalHit, TransportMode};
+use super::{BsdfContext, BsdfFlags, BsdfSample, DeltaChoice, LocalHit, TransportMode};
 use crate::Color;
 use glam::Vec3;
 use snell_optics::{FresnelModel, Interface, orient};
@@ -81,51 +81,32 @@ impl Dielectric {
     /// Chooses reflection (probability R) or refraction (1 − R) with `u1` when the context allows both,
     /// as Mitsuba's `dielectric`; when it allows one, that one with probability 1 and weight R or T.
     pub(super) fn sample(&self, ctx: &BsdfContext, h: &LocalHit, u1: f32) -> Option<BsdfSample> {
-        let (has_r, has_t) = (
-            ctx.allows(BsdfFlags::DELTA_REFLECTION),
-            ctx.allows(BsdfFlags::DELTA_TRANSMISSION),
-        );
         let Oriented { n, it } = self.orient(h);
         let d = -h.wo;
-        let r = self.reflectance(&it);
-        let reflect = match (has_r, has_t) {
-            (true, true) => u1 < r,
-            (true, false) => true,
-            (false, true) => false,
-            (false, false) => return None,
-        };
-        let refracted = if reflect {
-            None
-        } else {
-            Some(it.refract(d, n)?)
-        };
-        let both = has_r && has_t;
-        let s = match refracted {
-            None => BsdfSample {
+        let c = DeltaChoice::new(ctx, self.reflectance(&it), u1)?;
+        let s = if c.reflect {
+            BsdfSample {
                 wi: it.reflect(d, n),
-                weight: self.specular_reflectance * if both { 1.0 } else { r },
-                pdf: if both { r } else { 1.0 },
+                weight: self.specular_reflectance * c.fresnel,
+                pdf: c.pdf,
                 lobe: BsdfFlags::DELTA_REFLECTION,
                 eta: 1.0,
-            },
-            Some(t) => {
-                // Radiance is not invariant across the boundary: it scales by (η1/η2)²; importance
-                // is not scaled.
-                let scale = match ctx.mode {
-                    TransportMode::Radiance => it.eta * it.eta,
-                    TransportMode::Importance => 1.0,
-                };
-                BsdfSample {
-                    wi: t,
-                    weight: self.specular_transmittance
-                        * (scale * if both { 1.0 } else { 1.0 - r }),
-                    pdf: if both { 1.0 - r } else { 1.0 },
-                    lobe: BsdfFlags::DELTA_TRANSMISSION,
-                    eta: 1.0 / it.eta,
-                }
+            }
+        } else {
+            // Radiance is not invariant across the boundary: it scales by (η1/η2)²; importance
+            // is not scaled.
+            let scale = match ctx.mode {
+                TransportMode::Radiance => it.eta * it.eta,
+                TransportMode::Importance => 1.0,
+            };
+            BsdfSample {
+                wi: it.refract(d, n)?,
+                weight: self.specular_transmittance * (scale * c.fresnel),
+                pdf: c.pdf,
+                lobe: BsdfFlags::DELTA_TRANSMISSION,
+                eta: 1.0 / it.eta,
             }
         };
-        let ok = both || s.weight.max_element() > 0.0;
-        (ok && Self::valid_side(h, s.wi, refracted.is_none())).then_some(s)
+        Self::valid_side(h, s.wi, c.reflect).then_some(s)
     }
 }

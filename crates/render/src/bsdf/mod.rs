@@ -213,6 +213,51 @@ fn flip_z(v: Vec3) -> Vec3 {
     Vec3::new(v.x, v.y, -v.z)
 }
 
+/// The choice between a smooth boundary's two delta lobes: reflection, whose probability is the
+/// reflectance `r`, and transmission.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct DeltaChoice {
+    /// Reflection (else transmission).
+    pub reflect: bool,
+    /// The discrete probability of the choice.
+    pub pdf: f32,
+    /// The Fresnel factor left in the weight: 1 when both lobes are allowed (it cancels against the
+    /// pdf), else R or 1 − R.
+    pub fresnel: f32,
+}
+
+impl DeltaChoice {
+    /// With both lobes allowed by `ctx`, reflection when `u1 < r` (pdf R or 1 − R, as Mitsuba's
+    /// `dielectric`); with one, that one (pdf 1, weight R or 1 − R: the Whitted branches); with
+    /// neither, `None`.
+    pub(crate) fn new(ctx: &BsdfContext, r: f32, u1: f32) -> Option<DeltaChoice> {
+        let has_r = ctx.allows(BsdfFlags::DELTA_REFLECTION);
+        let has_t = ctx.allows(BsdfFlags::DELTA_TRANSMISSION);
+        let (reflect, both) = match (has_r, has_t) {
+            (true, true) => (u1 < r, true),
+            (true, false) => (true, false),
+            (false, true) => (false, false),
+            (false, false) => return None,
+        };
+        let p = if reflect { r } else { 1.0 - r };
+        let choice = if both {
+            DeltaChoice {
+                reflect,
+                pdf: p,
+                fresnel: 1.0,
+            }
+        } else {
+            DeltaChoice {
+                reflect,
+                pdf: 1.0,
+                fresnel: p,
+            }
+        };
+        // A lobe asked for alone but of zero weight gives no branch.
+        (both || p > 0.0).then_some(choice)
+    }
+}
+
 /// One direction chosen by [`Bsdf::sample`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BsdfSample {

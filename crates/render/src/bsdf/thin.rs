@@ -1,7 +1,7 @@
 //! A thin dielectric pane (a window): both faces' reflections and the light bouncing between them are
 //! summed in closed form, and transmission passes straight through (Mitsuba's `thindielectric`).
 
-use super::{BsdfContext, BsdfFlags, BsdfSample, LocalHit};
+use super::{BsdfContext, BsdfFlags, BsdfSample, DeltaChoice, LocalHit};
 use crate::Color;
 use glam::Vec3;
 use snell_optics::{FresnelModel, Interface};
@@ -43,36 +43,24 @@ impl ThinDielectric {
     /// allows both; when it allows one, that one with probability 1 and weight R or 1 − R. Either side
     /// of the pane.
     pub(super) fn sample(&self, ctx: &BsdfContext, h: &LocalHit, u1: f32) -> Option<BsdfSample> {
-        let (has_r, has_t) = (
-            ctx.allows(BsdfFlags::DELTA_REFLECTION),
-            ctx.allows(BsdfFlags::DELTA_TRANSMISSION),
-        );
-        let r = self.reflectance(h.wo.z.abs());
-        let both = has_r && has_t;
-        let reflect = match (has_r, has_t) {
-            (true, true) => u1 < r,
-            (true, false) => true,
-            (false, true) => false,
-            (false, false) => return None,
-        };
-        let s = if reflect {
+        let c = DeltaChoice::new(ctx, self.reflectance(h.wo.z.abs()), u1)?;
+        Some(if c.reflect {
             BsdfSample {
                 // Mirror about the pane's plane (13): the local frame's z is the normal.
                 wi: snell_optics::reflect(-h.wo, Vec3::Z),
-                weight: Color::splat(if both { 1.0 } else { r }),
-                pdf: if both { r } else { 1.0 },
+                weight: Color::splat(c.fresnel),
+                pdf: c.pdf,
                 lobe: BsdfFlags::DELTA_REFLECTION,
                 eta: 1.0,
             }
         } else {
             BsdfSample {
                 wi: -h.wo, // straight through: the pane's two refractions cancel
-                weight: Color::splat(if both { 1.0 } else { 1.0 - r }),
-                pdf: if both { 1.0 - r } else { 1.0 },
+                weight: Color::splat(c.fresnel),
+                pdf: c.pdf,
                 lobe: BsdfFlags::DELTA_TRANSMISSION,
                 eta: 1.0,
             }
-        };
-        (both || s.weight.max_element() > 0.0).then_some(s)
+        })
     }
 }
