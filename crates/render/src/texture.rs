@@ -30,6 +30,7 @@ pub enum Texture {
 
 impl Texture {
     /// The texture's value at `uv`.
+    #[inline]
     pub fn eval(&self, uv: Vec2) -> Color {
         match self {
             Texture::Constant(c) => *c,

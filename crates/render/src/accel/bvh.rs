@@ -347,7 +347,7 @@ impl Bvh {
                 }
                 sp -= 1;
                 let (n, t_enter) = stack[sp];
-                if t_enter <= best_t {
+                if ANY || t_enter <= best_t {
                     node = &pairs[n as usize >> 1].0[n as usize & 1];
                     break;
                 }

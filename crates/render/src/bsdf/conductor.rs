@@ -33,6 +33,7 @@ impl Conductor {
     }
 
     /// Reflectance per channel at cos θi.
+    #[inline]
     pub fn reflectance(&self, cos_theta_i: f32) -> Color {
         let r = match self.index {
             None => Color::ONE,
@@ -47,6 +48,7 @@ impl Conductor {
 
     /// The mirror direction and its weight, or `None` seen from the back or when the context excludes
     /// reflection.
+    #[inline]
     pub(super) fn sample(&self, ctx: &BsdfContext, h: &LocalHit) -> Option<BsdfSample> {
         if !(ctx.allows(BsdfFlags::DELTA_REFLECTION) && h.front()) {
             return None; // one-sided, as in Mitsuba

@@ -47,6 +47,7 @@ impl Dielectric {
 
     /// The paper's "very important concept": the side the ray arrives on (decided by the geometric
     /// normal) fixes which index is η1, and the shading normal (+z) is flipped to that side.
+    #[inline]
     fn orient(&self, h: &LocalHit) -> Oriented {
         let d = -h.wo;
         let o = orient(h.ng, d, self.ext_ior, self.int_ior);
@@ -58,6 +59,7 @@ impl Dielectric {
     }
 
     /// The reflectance used to weigh or choose: the chosen model, 1 on TIR, clamped into [0, 1].
+    #[inline]
     fn reflectance(&self, it: &Interface<f32>) -> f32 {
         if it.tir {
             1.0 // no refracted ray exists (24): every model must reflect everything
@@ -68,6 +70,7 @@ impl Dielectric {
 
     /// Whether `wi` leaves on the side expected for reflection (`same_side`) or refraction: with
     /// interpolated shading normals a direction can end up on the wrong side of the real surface.
+    #[inline]
     fn valid_side(h: &LocalHit, wi: Vec3, reflected: bool) -> bool {
         let before = -h.wo.dot(h.ng);
         let after = wi.dot(h.ng);
@@ -80,6 +83,7 @@ impl Dielectric {
 
     /// Chooses reflection (probability R) or refraction (1 − R) with `u1` when the context allows both,
     /// as Mitsuba's `dielectric`; when it allows one, that one with probability 1 and weight R or T.
+    #[inline]
     pub(super) fn sample(&self, ctx: &BsdfContext, h: &LocalHit, u1: f32) -> Option<BsdfSample> {
         let Oriented { n, it } = self.orient(h);
         let d = -h.wo;

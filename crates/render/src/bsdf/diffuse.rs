@@ -30,6 +30,7 @@ impl Diffuse {
         ctx.allows(BsdfFlags::DIFFUSE_REFLECTION) && h.front() && wi.z > 0.0 && wi.dot(h.ng) > 0.0
     }
 
+    #[inline]
     pub(super) fn sample(&self, ctx: &BsdfContext, h: &LocalHit, u: Vec2) -> Option<BsdfSample> {
         if !(ctx.allows(BsdfFlags::DIFFUSE_REFLECTION) && h.front()) {
             return None;
@@ -48,6 +49,7 @@ impl Diffuse {
         })
     }
 
+    #[inline]
     pub(super) fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
         if !Self::valid(ctx, h, wi) {
             return Color::ZERO;
@@ -55,6 +57,7 @@ impl Diffuse {
         self.reflectance.eval(h.uv) * (FRAC_1_PI * wi.z)
     }
 
+    #[inline]
     pub(super) fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
         if !Self::valid(ctx, h, wi) {
             return 0.0;

@@ -182,9 +182,16 @@ impl LocalHit {
     /// The hit seen from a ray that travelled along the world direction `d` (towards the surface).
     #[inline]
     pub fn new(hit: &SurfaceHit, d: Vec3) -> Self {
+        // Where the shading normal is the geometric one (analytic shapes, meshes without normals),
+        // the geometric normal is exactly +z: skip its transform.
+        let ng = if hit.shading.n == hit.ng {
+            Vec3::Z
+        } else {
+            hit.shading.to_local(hit.ng)
+        };
         LocalHit {
             wo: hit.shading.to_local(-d),
-            ng: hit.shading.to_local(hit.ng),
+            ng,
             uv: hit.uv,
         }
     }
@@ -230,6 +237,7 @@ impl DeltaChoice {
     /// With both lobes allowed by `ctx`, reflection when `u1 < r` (pdf R or 1 − R, as Mitsuba's
     /// `dielectric`); with one, that one (pdf 1, weight R or 1 − R: the Whitted branches); with
     /// neither, `None`.
+    #[inline]
     pub(crate) fn new(ctx: &BsdfContext, r: f32, u1: f32) -> Option<DeltaChoice> {
         let has_r = ctx.allows(BsdfFlags::DELTA_REFLECTION);
         let has_t = ctx.allows(BsdfFlags::DELTA_TRANSMISSION);
@@ -300,6 +308,7 @@ pub enum Bsdf {
 
 impl Bsdf {
     /// The lobes this BSDF has.
+    #[inline]
     pub fn flags(&self) -> BsdfFlags {
         match self {
             Bsdf::Diffuse(_) => BsdfFlags::DIFFUSE_REFLECTION,
@@ -314,6 +323,7 @@ impl Bsdf {
     /// Samples `wi` for the hit `h`, with random numbers `u1` (lobe choice) and `u2` (direction).
     /// `None` when the path ends (black, absorbed, grazing, a lobe the context excludes, or a zero pdf):
     /// never a NaN weight.
+    #[inline]
     pub fn sample(&self, ctx: &BsdfContext, h: &LocalHit, u1: f32, u2: Vec2) -> Option<BsdfSample> {
         match self {
             Bsdf::Diffuse(m) => m.sample(ctx, h, u2),
@@ -325,6 +335,7 @@ impl Bsdf {
     }
 
     /// f · |cos θi| for light arriving from `wi` and leaving towards `h.wo` (zero for delta lobes).
+    #[inline]
     pub fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
         match self {
             Bsdf::Diffuse(m) => m.eval(ctx, h, wi),
@@ -334,6 +345,7 @@ impl Bsdf {
     }
 
     /// The solid-angle pdf with which [`Bsdf::sample`] picks `wi` (zero for delta lobes).
+    #[inline]
     pub fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
         match self {
             Bsdf::Diffuse(m) => m.pdf(ctx, h, wi),

@@ -29,6 +29,7 @@ impl ThinDielectric {
 
     /// Total reflectance of the pane at cos θi: with r of one face, R = r + (1−r)² r / (1 − r²),
     /// the geometric series of interreflections, which simplifies to 2r / (1 + r).
+    #[inline]
     pub fn reflectance(&self, cos_theta_i: f32) -> f32 {
         let it = Interface::new(cos_theta_i, self.ext_ior, self.int_ior);
         let r = if it.tir {
@@ -42,6 +43,7 @@ impl ThinDielectric {
     /// Reflection (probability R) or straight transmission (1 − R), chosen with `u1` when the context
     /// allows both; when it allows one, that one with probability 1 and weight R or 1 − R. Either side
     /// of the pane.
+    #[inline]
     pub(super) fn sample(&self, ctx: &BsdfContext, h: &LocalHit, u1: f32) -> Option<BsdfSample> {
         let c = DeltaChoice::new(ctx, self.reflectance(h.wo.z.abs()), u1)?;
         Some(if c.reflect {

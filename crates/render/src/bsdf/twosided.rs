@@ -31,10 +31,12 @@ impl TwoSided {
         }
     }
 
+    #[inline]
     pub(super) fn flags(&self) -> BsdfFlags {
         self.front.flags() | self.back.flags()
     }
 
+    #[inline]
     pub(super) fn sample(
         &self,
         ctx: &BsdfContext,
@@ -51,6 +53,7 @@ impl TwoSided {
         }
     }
 
+    #[inline]
     pub(super) fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
         if h.front() {
             self.front.eval(ctx, h, wi)
@@ -60,6 +63,7 @@ impl TwoSided {
         }
     }
 
+    #[inline]
     pub(super) fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
         if h.front() {
             self.front.pdf(ctx, h, wi)

@@ -42,6 +42,25 @@ impl Frame {
         }
     }
 
+    /// The frame of normal `n` whose first tangent is `tangent` normalised, for a tangent already
+    /// orthogonal to `n` (an analytic shape's ∂p/∂u: orthogonal to the normal in object space, and an
+    /// affine map keeps a tangent orthogonal to the inverse-transpose-mapped normal);
+    /// [`Frame::from_normal`] where it is zero or not finite.
+    #[inline]
+    pub fn from_normal_orthogonal_tangent(n: Vec3, tangent: Vec3) -> Self {
+        let len2 = tangent.length_squared();
+        if len2 > 0.0 && len2.is_finite() {
+            let s = tangent * len2.sqrt().recip();
+            Frame {
+                s,
+                t: n.cross(s),
+                n,
+            }
+        } else {
+            Frame::from_normal(n)
+        }
+    }
+
     /// World direction `v` expressed in the frame: `(v·s, v·t, v·n)`.
     #[inline]
     pub fn to_local(&self, v: Vec3) -> Vec3 {

@@ -15,6 +15,7 @@ pub(super) struct SphereCone {
 
 impl SphereCone {
     /// The cone seen from `p`, or `None` when `p` is inside or on the sphere (area sampling then).
+    #[inline]
     pub(super) fn new(p: Vec3, c: Vec3, r: f32) -> Option<SphereCone> {
         let d2 = (c - p).as_dvec3().length_squared();
         let r2 = f64::from(r) * f64::from(r);
@@ -29,11 +30,13 @@ impl SphereCone {
     }
 
     /// Solid-angle pdf of every direction in the cone.
+    #[inline]
     pub(super) fn pdf(&self) -> f32 {
         (1.0 / (2.0 * std::f64::consts::PI * self.one_minus_cos_max)) as f32
     }
 
     /// A direction uniform in the cone and the point where it meets the sphere.
+    #[inline]
     pub(super) fn sample(&self, p: Vec3, c: Vec3, r: f32, u: Vec2) -> (Vec3, Vec3) {
         let to_c = (c - p).as_dvec3();
         let dist = to_c.length();

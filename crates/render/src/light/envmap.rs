@@ -61,6 +61,7 @@ impl EnvMap {
     }
 
     /// Mitsuba's mapping: local direction (x, y, z), y up → (u, v) = (atan2(x, −z)/2π, acos(y)/π).
+    #[inline]
     fn uv(&self, world_dir: Vec3) -> Vec2 {
         let v = self
             .to_local
@@ -70,6 +71,7 @@ impl EnvMap {
         Vec2::new(u - u.floor(), v.y.clamp(-1.0, 1.0).acos() / PI)
     }
 
+    #[inline]
     fn lookup(&self, uv: Vec2) -> Color {
         let (w, h) = (self.image.width as usize, self.image.height as usize);
         let x = ((uv.x * w as f32) as usize).min(w - 1);
@@ -78,10 +80,12 @@ impl EnvMap {
     }
 
     /// Radiance arriving from world direction `dir`, travelling against it.
+    #[inline]
     pub fn eval(&self, dir: Vec3) -> Color {
         self.lookup(self.uv(dir))
     }
 
+    #[inline]
     pub(super) fn pdf(&self, dir: Vec3) -> f32 {
         let uv = self.uv(dir);
         let sin_theta = (uv.y * PI).sin();
@@ -91,6 +95,7 @@ impl EnvMap {
         self.distribution.pdf(uv) / (2.0 * PI * PI * sin_theta)
     }
 
+    #[inline]
     pub(super) fn sample(&self, u: Vec2) -> Option<(Vec3, Color, f32)> {
         let (uv, pdf_uv) = self.distribution.sample(u);
         let (theta, phi) = (uv.y * PI, uv.x * 2.0 * PI);

@@ -65,30 +65,37 @@ pub struct LightSample {
 
 impl Light {
     /// True for lights at infinity that a ray escaping the scene sees.
+    #[inline]
     pub fn is_environment(&self) -> bool {
-        matches!(self, Light::Constant { .. } | Light::EnvMap(_))
+        match self {
+            Light::Constant { .. } | Light::EnvMap(_) => true,
+            Light::Point { .. } | Light::Directional { .. } | Light::Area { .. } => false,
+        }
     }
 
     /// Radiance an escaping ray travelling along `dir` receives from this light (environment lights only).
+    #[inline]
     pub fn environment_radiance(&self, dir: Vec3) -> Color {
         match self {
             Light::Constant { radiance } => *radiance,
             Light::EnvMap(m) => m.eval(dir),
-            _ => Color::ZERO,
+            Light::Point { .. } | Light::Directional { .. } | Light::Area { .. } => Color::ZERO,
         }
     }
 
     /// Solid-angle pdf with which [`Light::sample`] picks the escaping direction `dir` (environment only).
+    #[inline]
     pub fn environment_pdf(&self, dir: Vec3) -> f32 {
         match self {
             Light::Constant { .. } => uniform_sphere_pdf(),
             Light::EnvMap(m) => m.pdf(dir),
-            _ => 0.0,
+            Light::Point { .. } | Light::Directional { .. } | Light::Area { .. } => 0.0,
         }
     }
 
     /// Samples a direction from the shading point `p` towards the light, with random numbers `u`.
     /// `shapes` are the scene's shapes (for area lights).
+    #[inline]
     pub fn sample(&self, p: Vec3, u: Vec3, shapes: &[Shape]) -> Option<LightSample> {
         match self {
             Light::Point {
@@ -177,9 +184,14 @@ impl Light {
 
     /// Solid-angle pdf with which [`Light::sample`] from `p` picks the point `p_light` (normal `n_light`)
     /// on this area light.
+    #[inline]
     pub fn area_pdf(&self, p: Vec3, p_light: Vec3, n_light: Vec3, shapes: &[Shape]) -> f32 {
-        let Light::Area { shape, .. } = self else {
-            return 0.0;
+        let shape = match self {
+            Light::Area { shape, .. } => shape,
+            Light::Point { .. }
+            | Light::Directional { .. }
+            | Light::Constant { .. }
+            | Light::EnvMap(_) => return 0.0,
         };
         let Some(s) = shapes.get(*shape as usize) else {
             return 0.0;

@@ -156,6 +156,7 @@ impl Analytic {
     }
 
     /// The full hit record, or `None` if the ray misses within `t_max`.
+    #[inline]
     pub(super) fn hit(
         &self,
         ray: &Ray,
@@ -174,14 +175,15 @@ impl Analytic {
         if flip {
             ng = -ng;
         }
-        // Tangents transform with the linear part; the frame follows ∂p/∂u as in Mitsuba 3.
+        // Tangents transform with the linear part and stay orthogonal to the normal; the frame follows
+        // ∂p/∂u as in Mitsuba 3.
         let dpdu = (self.to_world.matrix3 * h.dpdu_obj).as_vec3();
         Some(SurfaceHit {
             t: h.t as f32,
             p,
             p_error,
             ng,
-            shading: Frame::from_normal_tangent(ng, dpdu),
+            shading: Frame::from_normal_orthogonal_tangent(ng, dpdu),
             uv: h.uv,
             shape,
             prim,
@@ -409,6 +411,7 @@ impl Analytic {
     }
 
     /// A point and normal in object space whose world image is uniform by world area.
+    #[inline]
     pub(super) fn sample_object(&self, u: Vec3) -> (DVec3, DVec3) {
         let u = u.as_dvec3();
         match self.kind {

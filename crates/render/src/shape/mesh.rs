@@ -305,6 +305,7 @@ impl MeshData {
 
     /// A point uniform by area (`u.z` picks the triangle by the area CDF, `(u.x, u.y)` the point) and
     /// its geometric normal.
+    #[inline]
     pub(super) fn sample(&self, u: Vec3) -> (Vec3, Vec3) {
         let i = self
             .area_cdf
@@ -325,6 +326,7 @@ impl MeshData {
     /// The full hit record for triangle `local` with world-space vertices `verts`, from the distance and
     /// barycentrics of [`super::intersect_triangle`].
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub(super) fn hit(
         &self,
         local: usize,

@@ -170,6 +170,7 @@ impl Shape {
 
     /// The centre and radius of a sphere whose transform is a similarity and whose normals point
     /// outwards, else `None`. Lights use it to sample the cone of directions a sphere subtends.
+    #[inline]
     pub fn as_sphere(&self) -> Option<(Vec3, f32)> {
         match &self.kind {
             Kind::Analytic(a) if a.kind == AnalyticKind::Sphere && a.similarity && !self.flip => {
@@ -178,7 +179,7 @@ impl Shape {
                     a.to_world.matrix3.x_axis.length() as f32,
                 ))
             }
-            _ => None,
+            Kind::Analytic(_) | Kind::Mesh(_) => None,
         }
     }
 
@@ -193,11 +194,13 @@ impl Shape {
     }
 
     /// World-space surface area.
+    #[inline]
     pub fn area(&self) -> f32 {
         self.area
     }
 
     /// Density of [`Shape::sample_area`] with respect to area: `1 / area()` (sampling is uniform).
+    #[inline]
     pub fn pdf_area(&self) -> f32 {
         1.0 / self.area
     }
@@ -241,6 +244,7 @@ impl Shape {
 
     /// A point uniformly distributed by world area. `(u.x, u.y)` places the point (so a stratified 2-D
     /// sample stays stratified); meshes use `u.z` to pick the triangle by the area CDF, cuboids the face.
+    #[inline]
     pub fn sample_area(&self, u: Vec3) -> AreaSample {
         let u = u.clamp(Vec3::ZERO, Vec3::splat(1.0 - f32::EPSILON / 2.0));
         let (p, n) = match &self.kind {
@@ -271,6 +275,7 @@ impl Shape {
     }
 
     /// Full hit record for the analytic shape, or `None` if the ray misses within `t_max`.
+    #[inline]
     pub fn hit_analytic(&self, ray: &Ray, t_max: f32, shape: u32, prim: u32) -> Option<SurfaceHit> {
         match &self.kind {
             Kind::Analytic(a) => a.hit(ray, t_max, self.flip, shape, prim),
@@ -280,6 +285,7 @@ impl Shape {
 
     /// Full hit record for triangle `local` of a mesh, whose world-space vertices are `verts` (as
     /// given by [`Shape::triangle`]), from the distance and barycentrics of [`intersect_triangle`].
+    #[inline]
     pub fn hit_triangle(
         &self,
         local: usize,
