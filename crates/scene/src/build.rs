@@ -1,7 +1,10 @@
 //! From the element tree to a [`Scene`]: one function per plugin kind.
 
 use crate::error::{Location, SceneError, Warning, suggest};
-use crate::params::{Params, bad, color_of};
+use crate::params::{Params, bad, plugin_type};
+use crate::plugins::Plugin;
+use crate::resolve::Resolver;
+use crate::spectrum::Role;
 use crate::xml::Elem;
 use glam::{Affine2, Affine3A, Vec2, Vec3};
 use snell_optics::FresnelModel;
@@ -21,121 +24,15 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-/// Plugins snell supports, per element kind.
-const SHAPES: &[&str] = &["sphere", "rectangle", "disk", "cube", "obj", "ply"];
-const BSDFS: &[&str] = &[
-    "diffuse",
-    "dielectric",
-    "thindielectric",
-    "conductor",
-    "twosided",
-];
-const EMITTERS: &[&str] = &["area", "constant", "point", "directional", "envmap"];
-const SENSORS: &[&str] = &["perspective", "thinlens"];
-const FILMS: &[&str] = &["hdrfilm"];
-const RFILTERS: &[&str] = &["box", "tent", "gaussian"];
-const SAMPLERS: &[&str] = &["independent", "stratified", "multijitter"];
-const INTEGRATORS: &[&str] = &["path", "direct", "whitted"];
-const TEXTURES: &[&str] = &["checkerboard", "bitmap"];
-
-/// Mitsuba 3 plugins that snell knows of but does not support yet, per element kind.
-const NOT_YET: &[(&str, &[&str])] = &[
-    (
-        "shape",
-        &[
-            "cylinder",
-            "serialized",
-            "shapegroup",
-            "instance",
-            "bsplinecurve",
-            "linearcurve",
-            "sdfgrid",
-            "ellipsoids",
-            "ellipsoidsmesh",
-            "mesh",
-        ],
-    ),
-    (
-        "bsdf",
-        &[
-            "roughdielectric",
-            "roughconductor",
-            "plastic",
-            "roughplastic",
-            "bumpmap",
-            "normalmap",
-            "blendbsdf",
-            "mask",
-            "null",
-            "principled",
-            "principledthin",
-            "hair",
-            "measured",
-            "pplastic",
-            "polarizer",
-            "retarder",
-            "circular",
-        ],
-    ),
-    (
-        "emitter",
-        &[
-            "spot",
-            "projector",
-            "sunsky",
-            "sky",
-            "sun",
-            "distant",
-            "mesh",
-        ],
-    ),
-    (
-        "sensor",
-        &[
-            "orthographic",
-            "radiancemeter",
-            "irradiancemeter",
-            "distant",
-            "batch",
-            "fluxmeter",
-        ],
-    ),
-    ("film", &["specfilm"]),
-    (
-        "rfilter",
-        &["mitchell", "catmullrom", "lanczos", "gaussian_separable"],
-    ),
-    ("sampler", &["orthogonal", "ldsampler", "low_discrepancy"]),
-    (
-        "integrator",
-        &[
-            "volpath",
-            "volpathmis",
-            "ptracer",
-            "prb",
-            "prb_basic",
-            "prbvolpath",
-            "direct_projective",
-            "prb_projective",
-            "aov",
-            "stokes",
-            "moment",
-            "depth",
-        ],
-    ),
-    (
-        "texture",
-        &["mesh_attribute", "volume", "position", "bitmap_spectral"],
-    ),
-];
-
 /// What the loader produced.
 pub(crate) struct Built {
     pub scene: Scene,
 }
 
 pub(crate) struct Builder<'a> {
-    pub ids: HashMap<String, &'a Elem>,
+    pub ids: &'a HashMap<String, &'a Elem>,
+    /// The main file's folder list: plugins' files resolve with it, as in Mitsuba.
+    resolver: Resolver,
     pub warnings: Vec<Warning>,
     b: SceneBuilder,
     /// Material id per element (by address), so a referenced bsdf is added once.
@@ -153,39 +50,6 @@ fn render_err(loc: &Location) -> impl Fn(snell_render::RenderError) -> SceneErro
         location: loc.clone(),
         source,
     }
-}
-
-/// The `type` attribute of a plugin element, checked against the supported list.
-fn plugin_type<'e>(e: &'e Elem, supported: &[&str]) -> Result<&'e str, SceneError> {
-    e.check_attrs(&["type", "id", "name"])?;
-    let t = e.required("type")?;
-    let ty = t.value.as_str();
-    if supported.contains(&ty) {
-        return Ok(ty);
-    }
-    let later = NOT_YET
-        .iter()
-        .find(|(k, _)| *k == e.tag)
-        .map(|(_, l)| *l)
-        .unwrap_or(&[]);
-    if later.contains(&ty) {
-        return Err(SceneError::Unsupported {
-            location: t.loc.clone(),
-            what: format!("{} type '{ty}' (a Mitsuba 3 plugin)", e.tag),
-            hint: Some(format!(
-                "supported {} types: {}",
-                e.tag,
-                supported.join(", ")
-            )),
-        });
-    }
-    Err(SceneError::Unknown {
-        location: t.loc.clone(),
-        what: format!("{} type", e.tag),
-        found: ty.to_string(),
-        suggestions: suggest(ty, supported.iter().chain(later).copied()),
-        accepted: supported.iter().map(|s| s.to_string()).collect(),
-    })
 }
 
 fn unsupported(loc: &Location, what: impl Into<String>, hint: Option<&str>) -> SceneError {
@@ -261,14 +125,11 @@ fn to_uv(p: &Params) -> Result<Affine2, SceneError> {
     ))
 }
 
-fn resolve(dir: &Path, name: &str) -> PathBuf {
-    dir.join(name)
-}
-
 impl<'a> Builder<'a> {
-    pub fn new(name: String, ids: HashMap<String, &'a Elem>) -> Self {
+    pub fn new(name: String, ids: &'a HashMap<String, &'a Elem>, resolver: Resolver) -> Self {
         Builder {
             ids,
+            resolver,
             warnings: Vec::new(),
             b: SceneBuilder::new(name),
             material_cache: HashMap::new(),
@@ -286,8 +147,8 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn params(&self, e: &'a Elem) -> Result<Params<'a>, SceneError> {
-        Params::new(e, &self.ids)
+    fn params(&self, e: &'a Elem, spec: &'static Plugin) -> Result<Params<'a>, SceneError> {
+        Params::new(e, spec, self.ids)
     }
 
     /// Builds everything under `<scene>`.
@@ -318,6 +179,13 @@ impl<'a> Builder<'a> {
         for c in &root.children {
             match c.tag.as_str() {
                 "shape" => self.shape(c)?,
+                // An area emitter declared with an id is used through <ref> inside shapes.
+                "emitter"
+                    if c.attr("type").is_some_and(|t| t.value == "area")
+                        && c.attr("id").is_some() =>
+                {
+                    self.area(c)?;
+                }
                 "emitter" => self.top_emitter(c)?,
                 "sensor" => {
                     if self.camera_seen {
@@ -340,7 +208,7 @@ impl<'a> Builder<'a> {
                     self.integrator(c)?;
                     self.integrator_seen = true;
                 }
-                "bsdf" | "texture" => {
+                "bsdf" | "texture" | "spectrum" => {
                     // Declarations referenced by id; check them now so errors point here.
                     if c.attr("id").is_none() {
                         self.warnings.push(Warning {
@@ -351,10 +219,16 @@ impl<'a> Builder<'a> {
                             ),
                         });
                     }
-                    if c.tag == "bsdf" {
-                        self.material(c)?;
-                    } else {
-                        self.texture(&self.params(c)?, c)?;
+                    match c.tag.as_str() {
+                        "bsdf" => {
+                            self.material(c)?;
+                        }
+                        "texture" => {
+                            self.texture(c)?;
+                        }
+                        _ => {
+                            crate::params::check_spectrum(c, self.ids)?;
+                        }
                     }
                 }
                 "medium" | "phase" | "volume" => {
@@ -374,8 +248,10 @@ impl<'a> Builder<'a> {
                         "integrator",
                         "bsdf",
                         "texture",
+                        "spectrum",
                         "default",
                         "include",
+                        "path",
                     ];
                     return Err(SceneError::Unknown {
                         location: c.loc.clone(),
@@ -405,8 +281,9 @@ impl<'a> Builder<'a> {
     // ----- sensor, film, sampler, filter, integrator -------------------------------------------
 
     fn sensor(&mut self, e: &'a Elem) -> Result<(), SceneError> {
-        let ty = plugin_type(e, SENSORS)?;
-        let p = self.params(e)?;
+        let spec = plugin_type(e)?;
+        let ty = spec.name;
+        let p = self.params(e, spec)?;
         let to_world = p.transform("to_world")?;
         let aspect_axis = {
             let (s, loc) = p.string("fov_axis", "x")?;
@@ -450,6 +327,14 @@ impl<'a> Builder<'a> {
         };
         let near = p.float_checked("near_clip", 1e-2, |v| v > 0.0, "a distance > 0")?;
         let far = p.float_checked("far_clip", 1e4, |v| v > 0.0, "a distance > 0")?;
+        if near >= far {
+            return Err(bad(
+                &p.loc_of("near_clip"),
+                "near_clip",
+                format!("{near} (far_clip {far})"),
+                "a near_clip smaller than far_clip, as Mitsuba requires",
+            ));
+        }
         for k in ["principal_point_offset_x", "principal_point_offset_y"] {
             let v = match k {
                 "principal_point_offset_x" => p.float("principal_point_offset_x", 0.0)?,
@@ -459,16 +344,18 @@ impl<'a> Builder<'a> {
                 return Err(unsupported(&p.loc_of(k), format!("a non-zero {k}"), None));
             }
         }
-        let (aperture, focus) = if ty == "thinlens" {
-            let a = p
-                .float_opt("aperture_radius")?
-                .ok_or_else(|| missing(&p, "aperture_radius"))?;
-            let f = p
-                .float_opt("focus_distance")?
-                .ok_or_else(|| missing(&p, "focus_distance"))?;
-            (Some((a, p.loc_of("aperture_radius"))), Some(f))
-        } else {
-            (None, None)
+        // Every projective sensor of Mitsuba reads focus_distance (default: far_clip); only the
+        // thin lens uses it.
+        let (aperture, focus) = match ty {
+            "thinlens" => {
+                let a = p
+                    .float_opt("aperture_radius")?
+                    .ok_or_else(|| missing(&p, "aperture_radius"))?;
+                let f = p.float_checked("focus_distance", far, |v| v > 0.0, "a distance > 0")?;
+                (Some((a, p.loc_of("aperture_radius"))), Some(f))
+            }
+            "perspective" => (None, None),
+            other => return Err(internal(e, other)),
         };
         // Film and sampler.
         let films = p.objects("film");
@@ -488,15 +375,7 @@ impl<'a> Builder<'a> {
         if let Some(s) = samplers.first() {
             self.sampler(s.elem)?;
         }
-        p.finish(
-            &[
-                ("shutter_open", "snell renders static scenes"),
-                ("shutter_close", "snell renders static scenes"),
-                ("shutter_open_time", "snell renders static scenes"),
-                ("srf", "snell renders in RGB"),
-            ],
-            &mut self.warnings,
-        )?;
+        p.finish(&mut self.warnings)?;
         let mut cam = Camera::perspective(to_world, fov, axis, width, height)
             .map_err(render_err(&e.loc))?
             .with_clip(near, far)
@@ -509,25 +388,11 @@ impl<'a> Builder<'a> {
     }
 
     fn film(&mut self, e: &'a Elem) -> Result<(u32, u32), SceneError> {
-        plugin_type(e, FILMS)?;
-        let p = self.params(e)?;
+        let spec = plugin_type(e)?;
+        let p = self.params(e, spec)?;
         let side = |name: &'static str, d: i64| p.int(name, d, 1..=i64::from(MAX_RESOLUTION));
         let w = side("width", 768)? as u32;
         let h = side("height", 576)? as u32;
-        for k in [
-            "crop_offset_x",
-            "crop_offset_y",
-            "crop_width",
-            "crop_height",
-        ] {
-            if p.has(k) {
-                return Err(unsupported(
-                    &p.loc_of(k),
-                    format!("the film's '{k}'"),
-                    Some("render a window with `snell render --crop x0,y0,x1,y1`"),
-                ));
-            }
-        }
         let filters = p.objects("rfilter");
         if let Some(f) = filters.get(1) {
             return Err(SceneError::Structure {
@@ -538,34 +403,14 @@ impl<'a> Builder<'a> {
         if let Some(f) = filters.first() {
             self.settings.filter = self.rfilter(f.elem)?;
         }
-        p.finish(
-            &[
-                (
-                    "file_format",
-                    "the output format follows the -o file's extension",
-                ),
-                ("pixel_format", "snell writes RGB"),
-                ("component_format", "snell writes 32-bit float EXR"),
-                (
-                    "sample_border",
-                    "snell's filter importance sampling needs no border",
-                ),
-                ("compensate", "snell accumulates exactly (fixed point)"),
-                ("banner", "snell draws no banner"),
-                (
-                    "high_quality_edges",
-                    "snell's filter importance sampling needs no border",
-                ),
-            ],
-            &mut self.warnings,
-        )?;
+        p.finish(&mut self.warnings)?;
         Ok((w, h))
     }
 
     fn rfilter(&mut self, e: &'a Elem) -> Result<Filter, SceneError> {
-        let ty = plugin_type(e, RFILTERS)?;
-        let p = self.params(e)?;
-        let f = match ty {
+        let spec = plugin_type(e)?;
+        let p = self.params(e, spec)?;
+        let f = match spec.name {
             "box" => Filter::BOX,
             "tent" => Filter::Tent {
                 radius: p.float_checked(
@@ -575,21 +420,23 @@ impl<'a> Builder<'a> {
                     "a radius in (0, 16] pixels",
                 )?,
             },
-            _ => Filter::gaussian(p.float_checked(
+            "gaussian" => Filter::gaussian(p.float_checked(
                 "stddev",
                 0.5,
                 |s| s > 0.0 && s <= 4.0,
                 "a standard deviation in (0, 4] pixels",
             )?),
+            other => return Err(internal(e, other)),
         };
         f.validate().map_err(render_err(&e.loc))?;
-        p.finish(&[], &mut self.warnings)?;
+        p.finish(&mut self.warnings)?;
         Ok(f)
     }
 
     fn sampler(&mut self, e: &'a Elem) -> Result<(), SceneError> {
-        let ty = plugin_type(e, SAMPLERS)?;
-        let p = self.params(e)?;
+        let spec = plugin_type(e)?;
+        let ty = spec.name;
+        let p = self.params(e, spec)?;
         self.settings.spp = p.int("sample_count", 4, 1..=i64::from(MAX_SPP))? as u32;
         self.settings.seed = p.int("seed", 0, 0..=i64::MAX)? as u64;
         if ty != "independent" {
@@ -601,16 +448,20 @@ impl<'a> Builder<'a> {
                 ),
             });
         }
-        p.finish(
-            &[("jitter", "snell draws independent samples")],
-            &mut self.warnings,
-        )?;
+        p.finish(&mut self.warnings)?;
         Ok(())
     }
 
     fn integrator(&mut self, e: &'a Elem) -> Result<(), SceneError> {
-        let ty = plugin_type(e, INTEGRATORS)?;
-        let p = self.params(e)?;
+        let integrator = self.integrator_of(e, 0)?;
+        self.b.integrator(integrator);
+        Ok(())
+    }
+
+    /// The integrator an `<integrator>` element stands for; `moment` is its nested integrator.
+    fn integrator_of(&mut self, e: &'a Elem, nesting: usize) -> Result<Integrator, SceneError> {
+        let spec = plugin_type(e)?;
+        let p = self.params(e, spec)?;
         let depth = |d: i64| -> Result<i64, SceneError> {
             let v = p.int("max_depth", d, -1..=1_000_000)?;
             if v == 0 {
@@ -623,41 +474,58 @@ impl<'a> Builder<'a> {
             }
             Ok(v)
         };
-        let integrator = match ty {
+        let integrator = match spec.name {
             "path" => Integrator::Path {
                 max_depth: depth(-1)? as i32,
                 rr_depth: p.int("rr_depth", 5, 1..=1_000_000)? as u32,
                 hide_emitters: p.bool("hide_emitters", false)?,
             },
-            "direct" => {
-                for k in ["emitter_samples", "bsdf_samples", "shading_samples"] {
-                    if p.has(k) {
-                        self.warnings.push(Warning {
-                            location: p.loc_of(k),
-                            message: format!(
-                                "integrator 'direct': '{k}' is ignored: snell takes one light and \
-                                 one BSDF sample per pixel sample (the same expected image)"
-                            ),
-                        });
-                    }
+            // Direct illumination = paths of two vertices, never ended by roulette. Its sample
+            // counts are accepted with a warning (the table): the expected image is the same.
+            "direct" => Integrator::Path {
+                max_depth: 2,
+                rr_depth: u32::MAX,
+                hide_emitters: p.bool("hide_emitters", false)?,
+            },
+            "whitted" => Integrator::whitted().with_max_depth(depth(16)? as i32),
+            // Mitsuba's moment integrator writes, for each nested integrator, its image and the
+            // images' second moments as extra channels. snell renders the (first) nested
+            // integrator's image and does not write the moment channels.
+            "moment" => {
+                if nesting > 8 {
+                    return Err(SceneError::Structure {
+                        location: e.loc.clone(),
+                        message: "integrators nested deeper than 8 levels".into(),
+                    });
                 }
-                let _ = (
-                    p.raw("emitter_samples"),
-                    p.raw("bsdf_samples"),
-                    p.raw("shading_samples"),
-                );
-                // Direct illumination = paths of two vertices, never ended by roulette.
-                Integrator::Path {
-                    max_depth: 2,
-                    rr_depth: u32::MAX,
-                    hide_emitters: p.bool("hide_emitters", false)?,
+                let inner = p.objects("integrator");
+                let Some(first) = inner.first() else {
+                    return Err(SceneError::Structure {
+                        location: e.loc.clone(),
+                        message: "integrator 'moment' needs a nested <integrator>".into(),
+                    });
+                };
+                self.warnings.push(Warning {
+                    location: e.loc.clone(),
+                    message:
+                        "integrator 'moment': snell renders its nested integrator; the moment \
+                              channels (mean and second moment) are not written"
+                            .into(),
+                });
+                if let Some(second) = inner.get(1) {
+                    self.warnings.push(Warning {
+                        location: second.loc.clone(),
+                        message: "integrator 'moment' with several nested integrators: snell \
+                                  renders the first one only"
+                            .into(),
+                    });
                 }
+                self.integrator_of(first.elem, nesting + 1)?
             }
-            _ => Integrator::whitted().with_max_depth(depth(16)? as i32),
+            other => return Err(internal(e, other)),
         };
-        p.finish(&[], &mut self.warnings)?;
-        self.b.integrator(integrator);
-        Ok(())
+        p.finish(&mut self.warnings)?;
+        Ok(integrator)
     }
 
     // ----- materials and textures ----------------------------------------------------------------
@@ -699,8 +567,9 @@ impl<'a> Builder<'a> {
     }
 
     fn bsdf(&mut self, e: &'a Elem) -> Result<Material, SceneError> {
-        let ty = plugin_type(e, BSDFS)?;
-        let p = self.params(e)?;
+        let spec = plugin_type(e)?;
+        let ty = spec.name;
+        let p = self.params(e, spec)?;
         let m = match ty {
             "diffuse" => Material::Diffuse(Diffuse {
                 reflectance: self.texture_param(&p, "reflectance", Color::splat(0.5))?,
@@ -710,8 +579,16 @@ impl<'a> Builder<'a> {
                     int_ior: ior(&p, "int_ior", "bk7")?,
                     ext_ior: ior(&p, "ext_ior", "air")?,
                     fresnel: fresnel(&p)?,
-                    specular_reflectance: p.color("specular_reflectance", Color::ONE)?,
-                    specular_transmittance: p.color("specular_transmittance", Color::ONE)?,
+                    specular_reflectance: p.color(
+                        "specular_reflectance",
+                        Color::ONE,
+                        Role::Reflectance,
+                    )?,
+                    specular_transmittance: p.color(
+                        "specular_transmittance",
+                        Color::ONE,
+                        Role::Reflectance,
+                    )?,
                 };
                 Material::Dielectric(d)
             }
@@ -723,8 +600,10 @@ impl<'a> Builder<'a> {
                 };
                 for k in ["specular_reflectance", "specular_transmittance"] {
                     let c = match k {
-                        "specular_reflectance" => p.color("specular_reflectance", Color::ONE)?,
-                        _ => p.color("specular_transmittance", Color::ONE)?,
+                        "specular_reflectance" => {
+                            p.color("specular_reflectance", Color::ONE, Role::Reflectance)?
+                        }
+                        _ => p.color("specular_transmittance", Color::ONE, Role::Reflectance)?,
                     };
                     if c != Color::ONE {
                         return Err(unsupported(
@@ -737,9 +616,9 @@ impl<'a> Builder<'a> {
                 Material::ThinDielectric(d)
             }
             "conductor" => {
-                let tint = p.color("specular_reflectance", Color::ONE)?;
-                let eta = p.color_opt("eta")?;
-                let k = p.color_opt("k")?;
+                let tint = p.color("specular_reflectance", Color::ONE, Role::Reflectance)?;
+                let eta = p.color_opt("eta", Role::Unbounded)?;
+                let k = p.color_opt("k", Role::Unbounded)?;
                 let material = p.string_opt("material")?;
                 let index = match (eta, k, material) {
                     (Some(_), _, Some((_, loc))) | (_, Some(_), Some((_, loc))) => {
@@ -777,7 +656,7 @@ impl<'a> Builder<'a> {
                     specular_reflectance: tint,
                 })
             }
-            _ => {
+            "twosided" => {
                 let inner = p.objects("bsdf");
                 match inner[..] {
                     [one] => {
@@ -805,8 +684,9 @@ impl<'a> Builder<'a> {
                     }
                 }
             }
+            other => return Err(internal(e, other)),
         };
-        p.finish(&[], &mut self.warnings)?;
+        p.finish(&mut self.warnings)?;
         Ok(m)
     }
 
@@ -818,6 +698,11 @@ impl<'a> Builder<'a> {
         default: Color,
     ) -> Result<Texture, SceneError> {
         if let Some(o) = p.named_object(name) {
+            if o.elem.tag == "spectrum" {
+                return Ok(Texture::Constant(
+                    p.color_opt(name, Role::Reflectance)?.unwrap_or(default),
+                ));
+            }
             if o.elem.tag != "texture" {
                 return Err(bad(
                     &o.loc,
@@ -832,27 +717,27 @@ impl<'a> Builder<'a> {
                     message: format!("'{name}' is given twice (a value and a texture)"),
                 });
             }
-            let tp = self.params(o.elem)?;
-            return self.texture(&tp, o.elem);
+            return self.texture(o.elem);
         }
-        match p.raw(name) {
-            None => Ok(Texture::Constant(default)),
-            Some(e) => Ok(Texture::Constant(color_of(
-                e,
-                &format!("parameter '{name}' of {}", p.plugin),
-            )?)),
-        }
+        Ok(Texture::Constant(
+            p.color_opt(name, Role::Reflectance)?.unwrap_or(default),
+        ))
     }
 
-    fn texture(&mut self, p: &Params<'a>, e: &'a Elem) -> Result<Texture, SceneError> {
-        let ty = plugin_type(e, TEXTURES)?;
-        let t = match ty {
+    fn texture(&mut self, e: &'a Elem) -> Result<Texture, SceneError> {
+        let spec = plugin_type(e)?;
+        if spec.kind != crate::plugins::Kind::Texture {
+            return Err(internal(e, spec.name));
+        }
+        let params = self.params(e, spec)?;
+        let p = &params;
+        let t = match spec.name {
             "checkerboard" => Texture::Checkerboard {
-                color0: p.color("color0", Color::splat(0.4))?,
-                color1: p.color("color1", Color::splat(0.2))?,
+                color0: p.color("color0", Color::splat(0.4), Role::Reflectance)?,
+                color1: p.color("color1", Color::splat(0.2), Role::Reflectance)?,
                 to_uv: to_uv(p)?,
             },
-            _ => {
+            "bitmap" => {
                 let (file, loc) = p
                     .string_opt("filename")?
                     .ok_or_else(|| missing(p, "filename"))?;
@@ -873,29 +758,26 @@ impl<'a> Builder<'a> {
                         message: format!("bitmap wrap_mode '{w}': snell repeats the image"),
                     });
                 }
-                let image = self.image(&e.dir, &file, raw, &loc, "texture")?;
+                let image = self.image(&file, raw, &loc, "texture")?;
                 Texture::Bitmap {
                     image,
                     to_uv: to_uv(p)?,
                 }
             }
+            other => return Err(internal(e, other)),
         };
-        p.finish(
-            &[("format", "snell stores textures as float RGB")],
-            &mut self.warnings,
-        )?;
+        p.finish(&mut self.warnings)?;
         Ok(t)
     }
 
     fn image(
         &mut self,
-        dir: &Path,
         file: &str,
         raw: bool,
         loc: &Location,
         what: &str,
     ) -> Result<Arc<Image>, SceneError> {
-        let path = resolve(dir, file);
+        let path = self.resolver.resolve(file);
         if let Some(i) = self.image_cache.get(&(path.clone(), raw)) {
             return Ok(i.clone());
         }
@@ -931,9 +813,112 @@ impl<'a> Builder<'a> {
 
     // ----- shapes and emitters -------------------------------------------------------------------
 
+    /// A mesh shape (`obj`, `ply`, `serialized`) as Mitsuba builds it: without `face_normals`, a
+    /// mesh whose file has no vertex normals gets smooth ones (`smooth_normals`).
+    fn mesh(
+        &mut self,
+        p: &Params<'a>,
+        ty: &str,
+        to_world: Affine3A,
+    ) -> Result<Result<Shape, snell_render::RenderError>, SceneError> {
+        let (file, loc) = p
+            .string_opt("filename")?
+            .ok_or_else(|| missing(p, "filename"))?;
+        let face_normals = p.bool("face_normals", false)?;
+        let flip_uv = match ty {
+            "obj" => p.bool("flip_tex_coords", true)?,
+            _ => false,
+        };
+        let shape_index = match ty {
+            "serialized" => p.int("shape_index", 0, 0..=i64::from(u32::MAX))? as u32,
+            _ => 0,
+        };
+        let path = self.resolver.resolve(&file);
+        let ext_ok = path
+            .extension()
+            .and_then(|x| x.to_str())
+            .is_some_and(|x| x.eq_ignore_ascii_case(ty));
+        if !ext_ok {
+            self.warnings.push(Warning {
+                location: loc.clone(),
+                message: format!("'{file}' does not end in .{ty}; reading it as {ty}"),
+            });
+        }
+        let file_err = |path: &Path, message: String| SceneError::File {
+            location: loc.clone(),
+            what: "mesh".into(),
+            path: path.to_path_buf(),
+            message,
+        };
+        if !path.is_file() {
+            return Err(file_err(&path, "no such file".into()));
+        }
+        let render_msg = |err: snell_render::RenderError| match err {
+            snell_render::RenderError::Mesh { message, .. } => message,
+            snell_render::RenderError::Io { source, .. } => source.to_string(),
+            other => other.to_string(),
+        };
+        let (mut mesh, file_face_normals) = match ty {
+            "obj" => (
+                TriangleMesh::load_obj(&path).map_err(|e| file_err(&path, render_msg(e)))?,
+                false,
+            ),
+            "ply" => (
+                TriangleMesh::load_ply(&path).map_err(|e| file_err(&path, render_msg(e)))?,
+                false,
+            ),
+            "serialized" => {
+                let bytes = std::fs::read(&path).map_err(|e| file_err(&path, e.to_string()))?;
+                let m =
+                    crate::serialized::read(&bytes, shape_index).map_err(|m| file_err(&path, m))?;
+                let face = m.face_normals;
+                (
+                    TriangleMesh::new(m.positions, m.normals, m.uvs, m.indices)
+                        .map_err(|e| file_err(&path, render_msg(e)))?,
+                    face,
+                )
+            }
+            other => return Err(internal(p.elem, other)),
+        };
+        if flip_uv && let Some(uvs) = mesh.uvs.as_mut() {
+            for uv in uvs.iter_mut() {
+                uv.y = 1.0 - uv.y;
+            }
+        }
+        let mut to_world = to_world;
+        if face_normals || file_face_normals {
+            mesh.normals = None;
+        } else if mesh.normals.is_none() {
+            // Mitsuba computes vertex normals from the world-space triangles.
+            for q in mesh.positions.iter_mut() {
+                *q = to_world.transform_point3(*q);
+            }
+            to_world = Affine3A::IDENTITY;
+            let normals = smooth_normals(&mesh.positions, &mesh.indices);
+            mesh = TriangleMesh::new(mesh.positions, Some(normals), mesh.uvs, mesh.indices)
+                .map_err(|e| file_err(&path, render_msg(e)))?;
+        }
+        let s = match Shape::mesh(mesh, to_world) {
+            Ok(s) => s,
+            Err(e) => return Ok(Err(e)),
+        };
+        if s.degenerate_triangles() > 0 {
+            self.warnings.push(Warning {
+                location: loc.clone(),
+                message: format!(
+                    "{}: {} degenerate (zero-area) triangles skipped",
+                    file,
+                    s.degenerate_triangles()
+                ),
+            });
+        }
+        Ok(Ok(s))
+    }
+
     fn shape(&mut self, e: &'a Elem) -> Result<(), SceneError> {
-        let ty = plugin_type(e, SHAPES)?;
-        let p = self.params(e)?;
+        let spec = plugin_type(e)?;
+        let ty = spec.name;
+        let p = self.params(e, spec)?;
         let to_world = p.transform("to_world")?;
         let flip = p.bool("flip_normals", false)?;
         let shape = match ty {
@@ -948,71 +933,8 @@ impl<'a> Builder<'a> {
             "rectangle" => Shape::rectangle(to_world),
             "disk" => Shape::disk(to_world),
             "cube" => Shape::cuboid(to_world),
-            _ => {
-                let (file, loc) = p
-                    .string_opt("filename")?
-                    .ok_or_else(|| missing(&p, "filename"))?;
-                let face_normals = p.bool("face_normals", false)?;
-                let flip_uv = if ty == "obj" {
-                    p.bool("flip_tex_coords", true)?
-                } else {
-                    false
-                };
-                let path = resolve(&e.dir, &file);
-                let ext_ok = path
-                    .extension()
-                    .and_then(|x| x.to_str())
-                    .is_some_and(|x| x.eq_ignore_ascii_case(ty));
-                if !ext_ok {
-                    self.warnings.push(Warning {
-                        location: loc.clone(),
-                        message: format!("'{file}' does not end in .{ty}; reading it as {ty}"),
-                    });
-                }
-                if !path.is_file() {
-                    return Err(SceneError::File {
-                        location: loc,
-                        what: "mesh".into(),
-                        path,
-                        message: "no such file".into(),
-                    });
-                }
-                let loaded = if ty == "obj" {
-                    TriangleMesh::load_obj(&path)
-                } else {
-                    TriangleMesh::load_ply(&path)
-                };
-                let mut mesh = loaded.map_err(|err| SceneError::File {
-                    location: loc.clone(),
-                    what: "mesh".into(),
-                    path: path.clone(),
-                    message: match err {
-                        snell_render::RenderError::Mesh { message, .. } => message,
-                        snell_render::RenderError::Io { source, .. } => source.to_string(),
-                        other => other.to_string(),
-                    },
-                })?;
-                if face_normals {
-                    mesh.normals = None;
-                }
-                if flip_uv && let Some(uvs) = mesh.uvs.as_mut() {
-                    for uv in uvs.iter_mut() {
-                        uv.y = 1.0 - uv.y;
-                    }
-                }
-                let s = Shape::mesh(mesh, to_world).map_err(render_err(&loc))?;
-                if s.degenerate_triangles() > 0 {
-                    self.warnings.push(Warning {
-                        location: loc.clone(),
-                        message: format!(
-                            "{}: {} degenerate (zero-area) triangles skipped",
-                            file,
-                            s.degenerate_triangles()
-                        ),
-                    });
-                }
-                Ok(s)
-            }
+            "obj" | "ply" | "serialized" => self.mesh(&p, ty, to_world)?,
+            other => return Err(internal(e, other)),
         }
         .map_err(render_err(&e.loc))?
         .flip_normals(flip);
@@ -1059,7 +981,7 @@ impl<'a> Builder<'a> {
                 });
             }
         };
-        p.finish(&[], &mut self.warnings)?;
+        p.finish(&mut self.warnings)?;
         match radiance {
             None => self.b.shape(shape, material),
             Some(r) => self.b.emitter(shape, material, r),
@@ -1069,7 +991,8 @@ impl<'a> Builder<'a> {
     }
 
     fn area(&mut self, e: &'a Elem) -> Result<Color, SceneError> {
-        let ty = plugin_type(e, EMITTERS)?;
+        let spec = plugin_type(e)?;
+        let ty = spec.name;
         if ty != "area" {
             return Err(SceneError::Structure {
                 location: e.loc.clone(),
@@ -1078,26 +1001,37 @@ impl<'a> Builder<'a> {
                 ),
             });
         }
-        let p = self.params(e)?;
+        let p = self.params(e, spec)?;
+        if p.named_object("radiance")
+            .is_some_and(|o| o.elem.tag == "texture")
+        {
+            return Err(unsupported(
+                &p.loc_of("radiance"),
+                "a textured area emitter 'radiance'",
+                Some("give a constant <rgb> or <spectrum>"),
+            ));
+        }
         let r = p
-            .color_opt("radiance")?
+            .color_opt("radiance", Role::Emission)?
             .ok_or_else(|| missing(&p, "radiance"))?;
-        p.finish(&[], &mut self.warnings)?;
+        p.finish(&mut self.warnings)?;
         Ok(r)
     }
 
     fn top_emitter(&mut self, e: &'a Elem) -> Result<(), SceneError> {
-        let ty = plugin_type(e, EMITTERS)?;
-        let p = self.params(e)?;
-        let light = match ty {
+        let spec = plugin_type(e)?;
+        let p = self.params(e, spec)?;
+        let light = match spec.name {
             "area" => {
                 return Err(SceneError::Structure {
                     location: e.loc.clone(),
-                    message: "an 'area' emitter belongs inside the <shape> that emits".into(),
+                    message: "an 'area' emitter belongs inside the <shape> that emits (or is \
+                              declared with an id and used there through <ref>)"
+                        .into(),
                 });
             }
             "constant" => Light::Constant {
-                radiance: p.color("radiance", Color::ONE)?,
+                radiance: p.color("radiance", Color::ONE, Role::Emission)?,
             },
             "point" => {
                 let tw = p.transform("to_world")?;
@@ -1116,7 +1050,7 @@ impl<'a> Builder<'a> {
                 };
                 Light::Point {
                     position,
-                    intensity: p.color("intensity", Color::ONE)?,
+                    intensity: p.color("intensity", Color::ONE, Role::Emission)?,
                 }
             }
             "directional" => {
@@ -1135,27 +1069,21 @@ impl<'a> Builder<'a> {
                 }
                 Light::Directional {
                     direction: direction.normalize(),
-                    irradiance: p.color("irradiance", Color::ONE)?,
+                    irradiance: p.color("irradiance", Color::ONE, Role::Emission)?,
                 }
             }
-            _ => {
+            "envmap" => {
                 let (file, loc) = p
                     .string_opt("filename")?
                     .ok_or_else(|| missing(&p, "filename"))?;
                 let scale = p.float_checked("scale", 1.0, |s| s >= 0.0, "a number ≥ 0")?;
                 let tw = p.transform("to_world")?;
-                let image = self.image(&e.dir, &file, false, &loc, "envmap")?;
+                let image = self.image(&file, false, &loc, "envmap")?;
                 Light::EnvMap(EnvMap::new(image, tw, scale).map_err(render_err(&e.loc))?)
             }
+            other => return Err(internal(e, other)),
         };
-        p.finish(
-            &[
-                ("filter_type", "snell looks environment maps up per texel"),
-                ("mis_compensation", "snell samples the map by luminance"),
-                ("sampling_weight", "snell samples every light alike"),
-            ],
-            &mut self.warnings,
-        )?;
+        p.finish(&mut self.warnings)?;
         self.b.light(light).map_err(render_err(&e.loc))?;
         Ok(())
     }
@@ -1166,4 +1094,55 @@ fn missing(p: &Params, name: &str) -> SceneError {
         location: p.loc().clone(),
         message: format!("{} needs the parameter '{name}'", p.plugin),
     }
+}
+
+/// A plugin the table marks as loadable but this builder has no arm for: a bug in snell, reported as
+/// an error rather than a panic.
+fn internal(e: &Elem, name: &str) -> SceneError {
+    SceneError::Unsupported {
+        location: e.loc.clone(),
+        what: format!("{} type '{name}' here", e.tag),
+        hint: Some("snell's plugin table lists it, but this place cannot build it".into()),
+    }
+}
+
+/// Vertex normals as Mitsuba computes them for a mesh without any (`recompute_vertex_normals`): the
+/// sum over the triangles around a vertex of each unit face normal weighted by the triangle's angle
+/// at that vertex, normalised; zero-area triangles are skipped, and a vertex no triangle gives a
+/// normal gets (1, 0, 0), as in Mitsuba.
+pub(crate) fn smooth_normals(positions: &[Vec3], indices: &[[u32; 3]]) -> Vec<Vec3> {
+    fn unit_angle(a: Vec3, b: Vec3) -> f32 {
+        // Robust angle between unit vectors (no acos near ±1).
+        if a.dot(b) < 0.0 {
+            std::f32::consts::PI - 2.0 * ((a + b).length() * 0.5).min(1.0).asin()
+        } else {
+            2.0 * ((a - b).length() * 0.5).min(1.0).asin()
+        }
+    }
+    let mut normals = vec![Vec3::ZERO; positions.len()];
+    for t in indices {
+        let v = t.map(|i| positions.get(i as usize).copied().unwrap_or(Vec3::ZERO));
+        let n = (v[1] - v[0]).cross(v[2] - v[0]);
+        let len2 = n.length_squared();
+        if !(len2 > 0.0 && len2.is_finite()) {
+            continue;
+        }
+        let n = n / len2.sqrt();
+        for j in 0..3 {
+            let a = (v[(j + 1) % 3] - v[j]).normalize_or_zero();
+            let b = (v[(j + 2) % 3] - v[j]).normalize_or_zero();
+            if let Some(acc) = normals.get_mut(t[j] as usize) {
+                *acc += n * unit_angle(a, b);
+            }
+        }
+    }
+    for n in &mut normals {
+        let len = n.length();
+        *n = if len > 0.0 && len.is_finite() {
+            *n / len
+        } else {
+            Vec3::X
+        };
+    }
+    normals
 }

@@ -25,11 +25,18 @@ mod build;
 pub mod error;
 pub mod metals;
 mod params;
+pub mod plugins;
+mod resolve;
+mod serialized;
+pub mod spectrum;
 mod transform;
 mod xml;
 
 pub use error::{Location, SceneError, Warning};
+#[doc(hidden)]
+pub use serialized::{MeshArrays, write as write_serialized};
 
+use resolve::Resolver;
 use snell_render::scene::Scene;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -59,17 +66,53 @@ fn build(
     root: Elem,
     name: String,
     mut warnings: Vec<Warning>,
+    resolver: Resolver,
 ) -> Result<(Scene, Vec<Warning>), SceneError> {
     let mut ids = HashMap::new();
     collect_ids(&root, &mut ids)?;
-    let (built, w) = build::Builder::new(name, ids).scene(&root)?;
+    let (built, w) = build::Builder::new(name, &ids, resolver).scene(&root)?;
     warnings.extend(w);
-    Ok((built.scene, warnings))
+    Ok((built.scene, merge_warnings(warnings)))
+}
+
+/// One warning per distinct cause: warnings with the same message (a film parameter ignored in every
+/// one of hundreds of included meshes, say) become the first one, with the count and the first few
+/// other places appended, in the order they were first seen.
+fn merge_warnings(warnings: Vec<Warning>) -> Vec<Warning> {
+    const SHOWN: usize = 3;
+    let mut groups: Vec<(Warning, Vec<Location>)> = Vec::new();
+    let mut index: HashMap<String, usize> = HashMap::new();
+    for w in warnings {
+        match index.get(&w.message) {
+            Some(&i) => groups[i].1.push(w.location),
+            None => {
+                index.insert(w.message.clone(), groups.len());
+                groups.push((w, Vec::new()));
+            }
+        }
+    }
+    groups
+        .into_iter()
+        .map(|(mut w, more)| {
+            if !more.is_empty() {
+                let shown: Vec<String> = more.iter().take(SHOWN).map(|l| l.to_string()).collect();
+                w.message = format!(
+                    "{} ({} times; also at {}{})",
+                    w.message,
+                    more.len() + 1,
+                    shown.join(", "),
+                    if more.len() > SHOWN { ", …" } else { "" }
+                );
+            }
+            w
+        })
+        .collect()
 }
 
 /// Loads a scene file. `defines` are `-D name=value` pairs: they override the file's `<default>`s
-/// and are substituted for `$name` in attribute values. Relative file names (meshes, textures,
-/// includes) resolve against the directory of the file that names them.
+/// and are substituted for `$name` in attribute values. Relative file names resolve as in Mitsuba 3
+/// (`docs/scene-format.md`, "File names"): includes and spectrum files from the file that names
+/// them first, meshes and textures from the main file's `<path>` folders and its own folder.
 ///
 /// Returns the scene and the warnings (harmless parameters that are not honoured, unused `-D`s).
 pub fn load_file(
@@ -78,14 +121,14 @@ pub fn load_file(
 ) -> Result<(Scene, Vec<Warning>), SceneError> {
     let path = path.as_ref();
     let mut reader = xml::Reader::new(defines);
-    let root = reader.read_file(path, None)?;
+    let (root, resolver) = reader.read_file(path, None, &Resolver::default())?;
     reader.finish(&root.loc);
     let name = path
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("scene")
         .to_string();
-    build(root, name, std::mem::take(&mut reader.warnings))
+    build(root, name, std::mem::take(&mut reader.warnings), resolver)
 }
 
 /// Loads a scene from a string. `file` names it in messages (and gives the scene its name);
@@ -98,18 +141,16 @@ pub fn load_str(
 ) -> Result<(Scene, Vec<Warning>), SceneError> {
     let file = file.as_ref();
     let mut reader = xml::Reader::new(defines);
-    let root = reader.read_str(
-        xml_text,
-        Arc::new(file.to_path_buf()),
-        Arc::new(PathBuf::from(base_dir.as_ref())),
-    )?;
+    let mut resolver = Resolver::default();
+    resolver.prepend(PathBuf::from(base_dir.as_ref()));
+    let root = reader.read_str(xml_text, Arc::new(file.to_path_buf()), &mut resolver)?;
     reader.finish(&root.loc);
     let name = file
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("scene")
         .to_string();
-    build(root, name, std::mem::take(&mut reader.warnings))
+    build(root, name, std::mem::take(&mut reader.warnings), resolver)
 }
 
 /// Parses a `-D` argument `name=value`.

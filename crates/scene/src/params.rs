@@ -3,6 +3,8 @@
 //! remembered, so a parameter nobody asked for is reported with the nearest accepted names.
 
 use crate::error::{Location, SceneError, Warning, suggest};
+use crate::plugins::{self, Kind, Plugin, Support, Use};
+use crate::spectrum::{Role, Spectrum};
 use crate::xml::Elem;
 use glam::{Affine3A, DMat4, DVec3, DVec4, Vec3};
 use snell_render::Color;
@@ -107,26 +109,74 @@ pub(crate) struct ObjectEntry<'a> {
 pub(crate) struct Params<'a> {
     /// "bsdf 'diffuse'", for messages.
     pub plugin: String,
+    /// The plugin's entry in the table.
+    pub spec: &'static Plugin,
     /// The plugin's element.
     pub elem: &'a Elem,
     values: Vec<ValueEntry<'a>>,
     objects: Vec<ObjectEntry<'a>>,
-    accepted: RefCell<Vec<&'static str>>,
+    ids: &'a HashMap<String, &'a Elem>,
+    /// Warnings found while reading values (a clamped spectrum), handed over by `finish`.
+    pending: RefCell<Vec<Warning>>,
+}
+
+/// The plugin an element declares, from the table: a supported one, or "not supported yet" for a
+/// Mitsuba plugin snell cannot load, or "unknown" (with the nearest names) for a name Mitsuba lacks.
+pub(crate) fn plugin_type(e: &Elem) -> Result<&'static Plugin, SceneError> {
+    e.check_attrs(&["type", "id", "name"])?;
+    let t = e.required("type")?;
+    let ty = t.value.as_str();
+    let kind = Kind::from_tag(&e.tag).ok_or_else(|| SceneError::Structure {
+        location: e.loc.clone(),
+        message: format!("<{}> is not an object element", e.tag),
+    })?;
+    let loadable: Vec<&str> = plugins::of_kind(kind)
+        .filter(|p| p.loads())
+        .map(|p| p.name)
+        .collect();
+    match plugins::lookup(kind, ty) {
+        Some(p) => match p.support {
+            Support::Yes | Support::Partly(_) | Support::Extension(_) => Ok(p),
+            Support::NotYet(needs) => Err(SceneError::Unsupported {
+                location: t.loc.clone(),
+                what: format!("{} type '{ty}' (a Mitsuba 3 plugin)", e.tag),
+                hint: Some(format!(
+                    "it needs {needs}; supported {} types: {}",
+                    e.tag,
+                    loadable.join(", ")
+                )),
+            }),
+        },
+        None => Err(SceneError::Unknown {
+            location: t.loc.clone(),
+            what: format!("{} type (not a Mitsuba 3 plugin)", e.tag),
+            found: ty.to_string(),
+            suggestions: suggest(ty, plugins::of_kind(kind).map(|p| p.name)),
+            accepted: plugins::of_kind(kind).map(|p| p.name.to_string()).collect(),
+        }),
+    }
 }
 
 impl<'a> Params<'a> {
-    /// Collects the children of `elem`; `<ref id>` are resolved through `ids`.
-    pub fn new(elem: &'a Elem, ids: &HashMap<String, &'a Elem>) -> Result<Self, SceneError> {
-        let ty = elem.attr("type").map(|a| a.value.as_str()).unwrap_or("");
+    /// Collects the children of `elem`, a `spec` plugin; `<ref id>` are resolved through `ids`.
+    pub fn new(
+        elem: &'a Elem,
+        spec: &'static Plugin,
+        ids: &'a HashMap<String, &'a Elem>,
+    ) -> Result<Self, SceneError> {
         let mut p = Params {
-            plugin: format!("{} '{ty}'", elem.tag),
+            plugin: format!("{} '{}'", elem.tag, spec.name),
+            spec,
             elem,
             values: Vec::new(),
             objects: Vec::new(),
-            accepted: RefCell::new(Vec::new()),
+            ids,
+            pending: RefCell::new(Vec::new()),
         };
         for c in &elem.children {
-            if VALUE_TAGS.contains(&c.tag.as_str()) {
+            // `<spectrum type="…">` is an object (a spectrum plugin); without a type, a value.
+            let typed_spectrum = c.tag == "spectrum" && c.attr("type").is_some();
+            if VALUE_TAGS.contains(&c.tag.as_str()) && !typed_spectrum {
                 let name = c.required("name")?.value.clone();
                 if let Some(prev) = p.values.iter().find(|v| v.name == name) {
                     return Err(SceneError::Structure {
@@ -165,7 +215,7 @@ impl<'a> Params<'a> {
                     loc: c.loc.clone(),
                     used: Cell::new(false),
                 });
-            } else if OBJECT_TAGS.contains(&c.tag.as_str()) {
+            } else if OBJECT_TAGS.contains(&c.tag.as_str()) || typed_spectrum {
                 p.objects.push(ObjectEntry {
                     name: c.attr("name").map(|a| a.value.clone()),
                     elem: c,
@@ -195,7 +245,11 @@ impl<'a> Params<'a> {
     }
 
     fn take(&self, name: &'static str) -> Option<&'a Elem> {
-        self.accepted.borrow_mut().push(name);
+        debug_assert!(
+            self.spec.param(name).is_some(),
+            "{}: parameter '{name}' is read but missing from the plugin table",
+            self.plugin
+        );
         self.values.iter().find(|v| v.name == name).map(|v| {
             v.used.set(true);
             v.elem
@@ -365,20 +419,42 @@ impl<'a> Params<'a> {
             .unwrap_or_else(|| (default.to_string(), self.elem.loc.clone())))
     }
 
-    /// An `<rgb>`, a constant `<spectrum>` or a `<float>` (grey), or `None`.
-    pub fn color_opt(&self, name: &'static str) -> Result<Option<Color>, SceneError> {
+    /// An `<rgb>`, a `<spectrum>` (value, file or a spectrum plugin) or a `<float>` (grey), as
+    /// Mitsuba converts it for `role`, or `None`.
+    pub fn color_opt(&self, name: &'static str, role: Role) -> Result<Option<Color>, SceneError> {
+        if let Some(o) = self.named_object(name)
+            && o.elem.tag == "spectrum"
+        {
+            if self.has(name) {
+                return Err(SceneError::Structure {
+                    location: o.loc.clone(),
+                    message: format!("'{name}' is given twice (a value and a <spectrum>)"),
+                });
+            }
+            let c = spectrum_object(o.elem, self.ids, &self.what(name))?;
+            return Ok(Some(c));
+        }
         let Some(e) = self.take(name) else {
             return Ok(None);
         };
-        color_of(e, &self.what(name)).map(Some)
+        let (c, warning) = color_of(e, &self.what(name), role)?;
+        if let Some(w) = warning {
+            self.pending.borrow_mut().push(w);
+        }
+        Ok(Some(c))
     }
 
     /// A colour parameter that must be ≥ 0; a nested texture here is reported as not supported.
-    pub fn color(&self, name: &'static str, default: Color) -> Result<Color, SceneError> {
+    pub fn color(
+        &self,
+        name: &'static str,
+        default: Color,
+        role: Role,
+    ) -> Result<Color, SceneError> {
         if let Some(o) = self
             .objects
             .iter()
-            .find(|o| o.name.as_deref() == Some(name))
+            .find(|o| o.name.as_deref() == Some(name) && o.elem.tag != "spectrum")
         {
             return Err(SceneError::Unsupported {
                 location: o.loc.clone(),
@@ -389,7 +465,7 @@ impl<'a> Params<'a> {
                 hint: Some("give a constant <rgb>, <spectrum> or <float>".into()),
             });
         }
-        Ok(self.color_opt(name)?.unwrap_or(default))
+        Ok(self.color_opt(name, role)?.unwrap_or(default))
     }
 
     /// A `<point>` (or `<vector>`), or `None`.
@@ -430,48 +506,52 @@ impl<'a> Params<'a> {
 
     /// The nested object named `name` (any kind), marking it used.
     pub fn named_object(&self, name: &'static str) -> Option<&ObjectEntry<'a>> {
-        self.accepted.borrow_mut().push(name);
         self.objects
             .iter()
             .find(|o| o.name.as_deref() == Some(name))
             .inspect(|o| o.used.set(true))
     }
 
-    /// Ends reading: parameters in `harmless` become warnings (name, why it is harmless); any other
-    /// parameter or object nobody asked for is an error naming the nearest accepted names.
-    pub fn finish(
-        &self,
-        harmless: &[(&str, &str)],
-        warnings: &mut Vec<Warning>,
-    ) -> Result<(), SceneError> {
-        let accepted: Vec<&str> = {
-            let mut a: Vec<&str> = self.accepted.borrow().clone();
-            a.extend(harmless.iter().map(|h| h.0));
-            a.sort();
-            a.dedup();
-            a
-        };
+    /// Ends reading. A parameter nobody read is looked up in the plugin table: a harmless one is a
+    /// warning (or, where nobody would miss it, accepted quietly), a valid Mitsuba parameter snell
+    /// cannot honour yet is "not supported yet", and a name the plugin does not have is "unknown"
+    /// with the nearest names. An object nobody asked for cannot go there.
+    pub fn finish(&self, warnings: &mut Vec<Warning>) -> Result<(), SceneError> {
+        warnings.append(&mut self.pending.borrow_mut());
+        let mut accepted: Vec<&str> = self.spec.params.iter().map(|q| q.name).collect();
+        accepted.sort();
         for v in &self.values {
             if v.used.get() {
                 continue;
             }
-            if let Some((_, why)) = harmless.iter().find(|h| h.0 == v.name) {
-                warnings.push(Warning {
+            match self.spec.param(&v.name).map(|q| q.used) {
+                Some(Use::Warn(why)) => warnings.push(Warning {
                     location: v.elem.loc.clone(),
                     message: format!(
                         "parameter '{}' of {} is ignored: {why}",
                         v.name, self.plugin
                     ),
-                });
-                continue;
+                }),
+                Some(Use::Quiet(_)) => {}
+                Some(Use::NotYet(what)) => {
+                    return Err(SceneError::Unsupported {
+                        location: v.elem.loc.clone(),
+                        what: format!("parameter '{}' of {} ({what})", v.name, self.plugin),
+                        hint: None,
+                    });
+                }
+                // A parameter snell reads but this plugin instance did not ask for (it only
+                // applies in another configuration), or one the table lacks: unknown here.
+                Some(Use::Read) | Some(Use::Extension) | None => {
+                    return Err(SceneError::Unknown {
+                        location: v.elem.loc.clone(),
+                        what: format!("parameter of {}", self.plugin),
+                        found: v.name.clone(),
+                        suggestions: suggest(&v.name, accepted.iter().copied()),
+                        accepted: accepted.iter().map(|s| s.to_string()).collect(),
+                    });
+                }
             }
-            return Err(SceneError::Unknown {
-                location: v.elem.loc.clone(),
-                what: format!("parameter of {}", self.plugin),
-                found: v.name.clone(),
-                suggestions: suggest(&v.name, accepted.iter().copied()),
-                accepted: accepted.iter().map(|s| s.to_string()).collect(),
-            });
         }
         for o in &self.objects {
             if !o.used.get() {
@@ -493,8 +573,68 @@ impl<'a> Params<'a> {
     }
 }
 
-/// A colour from `<rgb>`, a constant `<spectrum>` or a `<float>`; must be finite and ≥ 0.
-pub(crate) fn color_of(e: &Elem, what: &str) -> Result<Color, SceneError> {
+/// Checks a spectrum plugin declared at the top level (used through `<ref>`).
+pub(crate) fn check_spectrum(e: &Elem, ids: &HashMap<String, &Elem>) -> Result<(), SceneError> {
+    spectrum_object(e, ids, "a top-level <spectrum>").map(|_| ())
+}
+
+/// The RGB of a spectrum plugin (`<spectrum type="…">`) in RGB mode, as Mitsuba's `scalar_rgb` gives it
+/// (the same wherever it is used: Mitsuba's `uniform`, `srgb` and `d65` plugins are plain colours there).
+fn spectrum_object(
+    e: &Elem,
+    ids: &HashMap<String, &Elem>,
+    what: &str,
+) -> Result<Color, SceneError> {
+    let spec = plugin_type(e)?;
+    if spec.kind != Kind::Spectrum {
+        return Err(bad(
+            &e.loc,
+            what,
+            format!("a <{}>", e.tag),
+            "a colour or a spectrum",
+        ));
+    }
+    let p = Params::new(e, spec, ids)?;
+    let c = match spec.name {
+        "uniform" => Color::splat(p.float("value", 1.0)?),
+        "srgb" => {
+            let _ = p.bool("unbounded", false)?;
+            p.color_opt("color", Role::Unbounded)?
+                .ok_or_else(|| SceneError::Structure {
+                    location: e.loc.clone(),
+                    message: "spectrum 'srgb' needs the parameter 'color'".into(),
+                })?
+        }
+        // In RGB mode Mitsuba's d65 is its colour (white by default) times its scale.
+        "d65" => {
+            let scale = p.float("scale", 1.0)?;
+            p.color_opt("color", Role::Unbounded)?.unwrap_or(Color::ONE) * scale
+        }
+        other => {
+            return Err(SceneError::Unsupported {
+                location: e.loc.clone(),
+                what: format!("spectrum type '{other}' in RGB mode"),
+                hint: None,
+            });
+        }
+    };
+    let mut sink = Vec::new();
+    p.finish(&mut sink)?;
+    if !(c.is_finite() && c.min_element() >= 0.0) {
+        return Err(bad(&e.loc, what, format!("{c}"), "finite values ≥ 0"));
+    }
+    Ok(c)
+}
+
+/// A colour from `<rgb>`, a `<spectrum>` (a constant, `λ:value` pairs or a `.spd` file) or a
+/// `<float>`, converted for `role` as Mitsuba's `scalar_rgb` does (`crate::spectrum`); must be finite
+/// and ≥ 0. A spectrum Mitsuba clamps comes with a warning saying so.
+pub(crate) fn color_of(
+    e: &Elem,
+    what: &str,
+    role: Role,
+) -> Result<(Color, Option<Warning>), SceneError> {
+    let mut warning = None;
     let c = match e.tag.as_str() {
         "rgb" => {
             e.check_attrs(&["name", "value"])?;
@@ -515,22 +655,37 @@ pub(crate) fn color_of(e: &Elem, what: &str) -> Result<Color, SceneError> {
         }
         "spectrum" => {
             e.check_attrs(&["name", "value", "filename"])?;
-            if e.attr("filename").is_some() {
-                return Err(SceneError::Unsupported {
+            let spectrum = match (e.attr("value"), e.attr("filename")) {
+                (Some(a), None) => Spectrum::parse(&a.value)
+                    .map_err(|err| bad(&a.loc, what, format!("'{}'", a.value), &err.to_string()))?,
+                (None, Some(f)) => {
+                    let path = e.file.clone().unwrap_or_else(|| f.value.clone().into());
+                    read_spd(&path, &f.loc)?
+                }
+                _ => {
+                    return Err(SceneError::Structure {
+                        location: e.loc.clone(),
+                        message: format!(
+                            "<spectrum> for {what} needs either 'value' or 'filename' (not both)"
+                        ),
+                    });
+                }
+            };
+            let (rgb, clamped) = spectrum.to_rgb(role);
+            if clamped {
+                warning = Some(Warning {
                     location: e.loc.clone(),
-                    what: format!("a <spectrum> read from a file ({what})"),
-                    hint: Some("give a constant value or an <rgb>".into()),
+                    message: format!(
+                        "{what}: the spectrum's RGB is outside {}; clamped, as Mitsuba does",
+                        if role == Role::Reflectance {
+                            "[0, 1]"
+                        } else {
+                            "[0, ∞)"
+                        }
+                    ),
                 });
             }
-            let a = e.required("value")?;
-            if a.value.contains(':') {
-                return Err(SceneError::Unsupported {
-                    location: a.loc.clone(),
-                    what: format!("a sampled <spectrum> 'λ:value, …' ({what})"),
-                    hint: Some("snell renders in RGB: give a constant value or an <rgb>".into()),
-                });
-            }
-            Color::splat(parse_f64(&a.value, &a.loc, what)? as f32)
+            Color::from_array(rgb)
         }
         "float" | "integer" => {
             e.check_attrs(&["name", "value"])?;
@@ -549,7 +704,29 @@ pub(crate) fn color_of(e: &Elem, what: &str) -> Result<Color, SceneError> {
     if !(c.is_finite() && c.min_element() >= 0.0) {
         return Err(bad(&e.loc, what, format!("{c}"), "finite values ≥ 0"));
     }
-    Ok(c)
+    Ok((c, warning))
+}
+
+/// Reads a `.spd` spectrum file (as Mitsuba: `wavelength value` per line, `#` comments).
+fn read_spd(path: &std::path::Path, loc: &Location) -> Result<Spectrum, SceneError> {
+    let file_err = |message: String| SceneError::File {
+        location: loc.clone(),
+        what: "spectrum file".into(),
+        path: path.to_path_buf(),
+        message,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| file_err(e.to_string()))?;
+    if !meta.is_file() || meta.len() > 16 << 20 {
+        return Err(file_err("not a file of at most 16 MiB".into()));
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| file_err(e.to_string()))?;
+    Spectrum::parse_spd(&text).map_err(|(line, e)| {
+        file_err(if line > 0 {
+            format!("line {line}: {e}")
+        } else {
+            e.to_string()
+        })
+    })
 }
 
 /// A 3-vector from `value="x, y, z"` or the attributes `x`, `y`, `z` (each defaulting to `missing`).

@@ -1,8 +1,9 @@
-//! Reading XML into an owned element tree: `<include>` spliced in (relative to the including file),
-//! `<default>` and `-D` values substituted for `$name` in attribute values, and every element and
-//! attribute tagged with its file, line and column.
+//! Reading XML into an owned element tree: `<include>` spliced in and `<path>` folders added (with
+//! Mitsuba's lookup rules, `crate::resolve`), `<default>` and `-D` values substituted for `$name` in
+//! attribute values, and every element and attribute tagged with its file, line and column.
 
 use crate::error::{Location, SceneError, Warning, suggest};
+use crate::resolve::Resolver;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -28,8 +29,9 @@ pub(crate) struct Elem {
     pub attrs: Vec<Attr>,
     pub children: Vec<Elem>,
     pub loc: Location,
-    /// Directory relative file names in this element resolve against (its file's directory).
-    pub dir: Arc<PathBuf>,
+    /// For a `<spectrum filename=…>`: the file, resolved where the element stands (Mitsuba resolves
+    /// spectrum files while parsing, relative to the file they are in first).
+    pub file: Option<PathBuf>,
 }
 
 impl Elem {
@@ -162,8 +164,14 @@ impl Reader {
         }
     }
 
-    /// Reads `path` (its root must be `<scene>`).
-    pub fn read_file(&mut self, path: &Path, from: Option<&Location>) -> Result<Elem, SceneError> {
+    /// Reads `path` (its root must be `<scene>`); `parent` is the folder list of the including file
+    /// (empty for the main file). Returns the tree and the file's final folder list.
+    pub fn read_file(
+        &mut self,
+        path: &Path,
+        from: Option<&Location>,
+        parent: &Resolver,
+    ) -> Result<(Elem, Resolver), SceneError> {
         let file = Arc::new(path.to_path_buf());
         let here = || {
             from.cloned().unwrap_or(Location {
@@ -217,23 +225,26 @@ impl Reader {
                 message: format!("includes nested deeper than {MAX_INCLUDE_DEPTH} files"),
             });
         }
-        let dir = Arc::new(
+        let mut resolver = parent.clone();
+        resolver.prepend(
             path.parent()
+                .filter(|p| !p.as_os_str().is_empty())
                 .map(Path::to_path_buf)
                 .unwrap_or_else(|| PathBuf::from(".")),
         );
         self.include_stack.push(canonical);
-        let r = self.read_str(&text, file, dir);
+        let r = self.read_str(&text, file, &mut resolver);
         self.include_stack.pop();
-        r
+        Ok((r?, resolver))
     }
 
-    /// Reads a document held in memory; `file` names it in messages, `dir` resolves relative paths.
+    /// Reads a document held in memory; `file` names it in messages, `resolver` is its folder list
+    /// (its `<path>` elements add to it).
     pub fn read_str(
         &mut self,
         text: &str,
         file: Arc<PathBuf>,
-        dir: Arc<PathBuf>,
+        resolver: &mut Resolver,
     ) -> Result<Elem, SceneError> {
         let lines = Lines::new(text, file.clone());
         let options = roxmltree::ParsingOptions {
@@ -263,7 +274,7 @@ impl Reader {
                 ),
             });
         }
-        self.convert(root, &lines, &dir, 0)
+        self.convert(root, &lines, resolver, 0)
     }
 
     /// Replaces each `$name` in `value` by its definition.
@@ -314,7 +325,7 @@ impl Reader {
         &mut self,
         node: roxmltree::Node,
         lines: &Lines,
-        dir: &Arc<PathBuf>,
+        resolver: &mut Resolver,
         depth: usize,
     ) -> Result<Elem, SceneError> {
         let loc = lines.at(node.range().start);
@@ -339,8 +350,13 @@ impl Reader {
             attrs,
             children: Vec::new(),
             loc,
-            dir: dir.clone(),
+            file: None,
         };
+        if elem.tag == "spectrum"
+            && let Some(f) = elem.attr("filename")
+        {
+            elem.file = Some(resolver.resolve(&f.value));
+        }
         for child in node.children() {
             if child.is_text() {
                 let t = child.text().unwrap_or("");
@@ -361,7 +377,7 @@ impl Reader {
             }
             match child.tag_name().name() {
                 "default" => {
-                    let c = self.convert(child, lines, dir, depth + 1)?;
+                    let c = self.convert(child, lines, resolver, depth + 1)?;
                     if elem.tag != "scene" {
                         return Err(SceneError::Structure {
                             location: c.loc,
@@ -392,15 +408,43 @@ impl Reader {
                     }
                 }
                 "include" => {
-                    let c = self.convert(child, lines, dir, depth + 1)?;
-                    c.check_attrs(&["filename"])?;
+                    let c = self.convert(child, lines, resolver, depth + 1)?;
+                    c.check_attrs(&["filename", "name"])?;
                     let f = c.required("filename")?;
-                    let path = dir.join(&f.value);
-                    let included = self.read_file(&path, Some(&f.loc))?;
+                    let path = resolver.resolve(&f.value);
+                    let (included, _) = self.read_file(&path, Some(&f.loc), resolver)?;
                     elem.children.extend(included.children);
                 }
+                "path" => {
+                    let c = self.convert(child, lines, resolver, depth + 1)?;
+                    if depth != 0 {
+                        return Err(SceneError::Structure {
+                            location: c.loc,
+                            message: format!(
+                                "<path> inside <{}>; it belongs directly in <scene>",
+                                elem.tag
+                            ),
+                        });
+                    }
+                    c.check_attrs(&["value"])?;
+                    let v = c.required("value")?;
+                    let dir = resolver.resolve(&v.value);
+                    if !dir.is_dir() {
+                        return Err(SceneError::File {
+                            location: v.loc.clone(),
+                            what: "<path> folder".into(),
+                            path: dir,
+                            message: if resolver.dirs().is_empty() {
+                                "no such folder".into()
+                            } else {
+                                "no such folder (looked up from the scene's folders)".into()
+                            },
+                        });
+                    }
+                    resolver.prepend(dir);
+                }
                 _ => {
-                    let c = self.convert(child, lines, dir, depth + 1)?;
+                    let c = self.convert(child, lines, resolver, depth + 1)?;
                     elem.children.push(c);
                 }
             }

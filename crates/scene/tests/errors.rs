@@ -322,7 +322,7 @@ fn missing_files() {
 }
 
 #[test]
-fn includes_resolve_relative_to_the_including_file_and_cycles_are_caught() {
+fn includes_and_their_meshes_resolve_as_in_mitsuba_and_cycles_are_caught() {
     let d = tmpdir("include");
     std::fs::create_dir_all(d.join("sub")).unwrap();
     std::fs::write(
@@ -336,6 +336,13 @@ fn includes_resolve_relative_to_the_including_file_and_cycles_are_caught() {
         scene(r#"<include filename="sub/part.xml"/>"#),
     )
     .unwrap();
+    // Mitsuba resolves a plugin's file (a mesh) with the main scene's folders, not the fragment's.
+    let e = load_file(d.join("main.xml"), &[]).err().unwrap();
+    assert!(
+        e.to_string().contains("part.xml:2:50: cannot read mesh"),
+        "{e}"
+    );
+    std::fs::write(d.join("m.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
     let (scene_, _) = load_file(d.join("main.xml"), &[]).expect("include");
     assert_eq!(scene_.geometry().shapes().len(), 1);
     // An error inside the included file names that file.

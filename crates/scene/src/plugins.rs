@@ -1,0 +1,641 @@
+//! The one table of Mitsuba 3.9's plugins: every plugin of every kind, how far snell supports it, and
+//! every parameter of each plugin snell supports. The loader decides from it what is read, what is a
+//! harmless warning, what is "not supported yet" and what is "unknown" (input Mitsuba itself rejects);
+//! the support table in `docs/scene-format.md` is generated from it (`support_table_markdown`), and a
+//! test fails when the committed page differs, so the page cannot drift from the loader.
+
+/// An element kind: the XML tag a plugin is declared with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// `<bsdf>`
+    Bsdf,
+    /// `<emitter>`
+    Emitter,
+    /// `<shape>`
+    Shape,
+    /// `<sensor>`
+    Sensor,
+    /// `<film>`
+    Film,
+    /// `<rfilter>`
+    RFilter,
+    /// `<sampler>`
+    Sampler,
+    /// `<integrator>`
+    Integrator,
+    /// `<texture>`
+    Texture,
+    /// `<spectrum type="…">` (spectra are textures in Mitsuba 3.9)
+    Spectrum,
+    /// `<medium>`
+    Medium,
+    /// `<phase>`
+    Phase,
+    /// `<volume>`
+    Volume,
+}
+
+impl Kind {
+    /// Every kind, in the order of the generated table.
+    pub const ALL: [Kind; 13] = [
+        Kind::Shape,
+        Kind::Bsdf,
+        Kind::Texture,
+        Kind::Spectrum,
+        Kind::Emitter,
+        Kind::Sensor,
+        Kind::Film,
+        Kind::RFilter,
+        Kind::Sampler,
+        Kind::Integrator,
+        Kind::Medium,
+        Kind::Phase,
+        Kind::Volume,
+    ];
+
+    /// The XML tag.
+    pub fn tag(self) -> &'static str {
+        match self {
+            Kind::Bsdf => "bsdf",
+            Kind::Emitter => "emitter",
+            Kind::Shape => "shape",
+            Kind::Sensor => "sensor",
+            Kind::Film => "film",
+            Kind::RFilter => "rfilter",
+            Kind::Sampler => "sampler",
+            Kind::Integrator => "integrator",
+            Kind::Texture => "texture",
+            Kind::Spectrum => "spectrum",
+            Kind::Medium => "medium",
+            Kind::Phase => "phase",
+            Kind::Volume => "volume",
+        }
+    }
+
+    /// The kind declared by `tag`, if it is an object tag.
+    pub fn from_tag(tag: &str) -> Option<Kind> {
+        Kind::ALL.into_iter().find(|k| k.tag() == tag)
+    }
+}
+
+/// How far snell supports a plugin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Support {
+    /// As Mitsuba defines it.
+    Yes,
+    /// Loaded, with what is missing.
+    Partly(&'static str),
+    /// A Mitsuba plugin snell rejects with "not supported yet"; the text says what it needs.
+    NotYet(&'static str),
+    /// snell's own plugin (Mitsuba rejects it): documented as an extension.
+    Extension(&'static str),
+}
+
+/// What the loader does with one parameter of a supported plugin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Use {
+    /// Read and honoured.
+    Read,
+    /// Accepted without effect on snell's image; a warning gives the reason.
+    Warn(&'static str),
+    /// Accepted without effect on snell's image and without a warning (nothing a user would miss).
+    Quiet(&'static str),
+    /// A valid Mitsuba parameter snell does not support yet: an error saying so.
+    NotYet(&'static str),
+    /// snell's own parameter (Mitsuba rejects it).
+    Extension,
+}
+
+/// One parameter of a plugin.
+#[derive(Clone, Copy, Debug)]
+pub struct Param {
+    /// Its name, as Mitsuba spells it.
+    pub name: &'static str,
+    /// What snell does with it.
+    pub used: Use,
+}
+
+/// One Mitsuba 3.9 plugin.
+#[derive(Clone, Copy, Debug)]
+pub struct Plugin {
+    /// Its kind.
+    pub kind: Kind,
+    /// Its name (the `type` attribute).
+    pub name: &'static str,
+    /// How far snell supports it.
+    pub support: Support,
+    /// Its parameters (only for plugins snell loads).
+    pub params: &'static [Param],
+}
+
+impl Plugin {
+    /// The parameter `name`, if the plugin has it.
+    pub fn param(&self, name: &str) -> Option<&'static Param> {
+        self.params.iter().find(|p| p.name == name)
+    }
+
+    /// Whether snell loads the plugin (fully or partly, or as its own extension).
+    pub fn loads(&self) -> bool {
+        !matches!(self.support, Support::NotYet(_))
+    }
+}
+
+const fn r(name: &'static str) -> Param {
+    Param {
+        name,
+        used: Use::Read,
+    }
+}
+const fn warn(name: &'static str, why: &'static str) -> Param {
+    Param {
+        name,
+        used: Use::Warn(why),
+    }
+}
+const fn quiet(name: &'static str, why: &'static str) -> Param {
+    Param {
+        name,
+        used: Use::Quiet(why),
+    }
+}
+const fn not_yet(name: &'static str, what: &'static str) -> Param {
+    Param {
+        name,
+        used: Use::NotYet(what),
+    }
+}
+const fn ext(name: &'static str) -> Param {
+    Param {
+        name,
+        used: Use::Extension,
+    }
+}
+
+const fn yes(kind: Kind, name: &'static str, params: &'static [Param]) -> Plugin {
+    Plugin {
+        kind,
+        name,
+        support: Support::Yes,
+        params,
+    }
+}
+const fn partly(
+    kind: Kind,
+    name: &'static str,
+    missing: &'static str,
+    params: &'static [Param],
+) -> Plugin {
+    Plugin {
+        kind,
+        name,
+        support: Support::Partly(missing),
+        params,
+    }
+}
+const fn later(kind: Kind, name: &'static str, needs: &'static str) -> Plugin {
+    Plugin {
+        kind,
+        name,
+        support: Support::NotYet(needs),
+        params: &[],
+    }
+}
+
+const SILHOUETTE: Param = quiet(
+    "silhouette_sampling_weight",
+    "used by Mitsuba's projective differentiable integrators only",
+);
+const SAMPLING_WEIGHT: Param = warn("sampling_weight", "snell samples every light alike");
+const PRINCIPAL_X: Param = r("principal_point_offset_x");
+const PRINCIPAL_Y: Param = r("principal_point_offset_y");
+const SHUTTER_OPEN: Param = warn("shutter_open", "snell renders static scenes");
+const SHUTTER_CLOSE: Param = warn("shutter_close", "snell renders static scenes");
+const SRF: Param = warn("srf", "snell renders in RGB");
+
+const MEDIA: &str = "participating media (the media issue)";
+const MATERIALS: &str = "the materials issue";
+const RENDERER: &str = "a renderer feature";
+const SPECTRAL: &str = "a spectral mode (Mitsuba's scalar_rgb cannot evaluate it either)";
+
+use Kind::*;
+
+/// Every Mitsuba 3.9 plugin (the plugins shipped in the `mitsuba==3.9.1` wheel, plus the
+/// integrators Mitsuba defines in Python), and snell's extensions.
+pub static PLUGINS: &[Plugin] = &[
+    // ----- shapes
+    yes(
+        Shape,
+        "sphere",
+        &[
+            r("center"),
+            r("radius"),
+            r("to_world"),
+            r("flip_normals"),
+            SILHOUETTE,
+        ],
+    ),
+    yes(
+        Shape,
+        "rectangle",
+        &[r("to_world"), r("flip_normals"), SILHOUETTE],
+    ),
+    yes(
+        Shape,
+        "disk",
+        &[r("to_world"), r("flip_normals"), SILHOUETTE],
+    ),
+    yes(
+        Shape,
+        "cube",
+        &[r("to_world"), r("flip_normals"), SILHOUETTE],
+    ),
+    yes(
+        Shape,
+        "obj",
+        &[
+            r("filename"),
+            r("face_normals"),
+            r("flip_tex_coords"),
+            r("to_world"),
+            r("flip_normals"),
+            SILHOUETTE,
+        ],
+    ),
+    yes(
+        Shape,
+        "ply",
+        &[
+            r("filename"),
+            r("face_normals"),
+            r("to_world"),
+            r("flip_normals"),
+            SILHOUETTE,
+        ],
+    ),
+    yes(
+        Shape,
+        "serialized",
+        &[
+            r("filename"),
+            r("shape_index"),
+            r("face_normals"),
+            r("to_world"),
+            r("flip_normals"),
+            SILHOUETTE,
+        ],
+    ),
+    later(Shape, "cylinder", RENDERER),
+    later(Shape, "shapegroup", RENDERER),
+    later(Shape, "instance", RENDERER),
+    later(Shape, "bsplinecurve", RENDERER),
+    later(Shape, "linearcurve", RENDERER),
+    later(Shape, "sdfgrid", RENDERER),
+    later(Shape, "ellipsoids", RENDERER),
+    later(Shape, "ellipsoidsmesh", RENDERER),
+    later(Shape, "merge", RENDERER),
+    later(Shape, "blender", "Blender's in-memory meshes (Python only)"),
+    // ----- BSDFs
+    yes(Bsdf, "diffuse", &[r("reflectance")]),
+    yes(
+        Bsdf,
+        "dielectric",
+        &[
+            r("int_ior"),
+            r("ext_ior"),
+            r("specular_reflectance"),
+            r("specular_transmittance"),
+            ext("fresnel"),
+        ],
+    ),
+    partly(
+        Bsdf,
+        "thindielectric",
+        "specular_reflectance/specular_transmittance other than 1",
+        &[
+            r("int_ior"),
+            r("ext_ior"),
+            r("specular_reflectance"),
+            r("specular_transmittance"),
+            ext("fresnel"),
+        ],
+    ),
+    yes(
+        Bsdf,
+        "conductor",
+        &[r("material"), r("eta"), r("k"), r("specular_reflectance")],
+    ),
+    partly(Bsdf, "twosided", "a different bsdf on each side", &[]),
+    later(Bsdf, "roughdielectric", MATERIALS),
+    later(Bsdf, "roughconductor", MATERIALS),
+    later(Bsdf, "plastic", MATERIALS),
+    later(Bsdf, "roughplastic", MATERIALS),
+    later(Bsdf, "bumpmap", MATERIALS),
+    later(Bsdf, "normalmap", MATERIALS),
+    later(Bsdf, "blendbsdf", MATERIALS),
+    later(Bsdf, "mask", MATERIALS),
+    later(Bsdf, "null", MATERIALS),
+    later(Bsdf, "principled", MATERIALS),
+    later(Bsdf, "principledthin", MATERIALS),
+    later(Bsdf, "hair", MATERIALS),
+    later(Bsdf, "measured", MATERIALS),
+    later(Bsdf, "measured_polarized", "a polarized mode"),
+    later(Bsdf, "pplastic", "a polarized mode"),
+    later(Bsdf, "polarizer", "a polarized mode"),
+    later(Bsdf, "retarder", "a polarized mode"),
+    later(Bsdf, "circular", "a polarized mode"),
+    // ----- textures
+    yes(
+        Texture,
+        "checkerboard",
+        &[r("color0"), r("color1"), r("to_uv")],
+    ),
+    partly(
+        Texture,
+        "bitmap",
+        "filter_type other than bilinear, wrap_mode other than repeat",
+        &[
+            r("filename"),
+            r("raw"),
+            r("to_uv"),
+            r("filter_type"),
+            r("wrap_mode"),
+            warn("format", "snell stores textures as float RGB"),
+        ],
+    ),
+    later(Texture, "mesh_attribute", RENDERER),
+    later(Texture, "volume", MEDIA),
+    // ----- spectra (`<spectrum type="…">`)
+    yes(Spectrum, "uniform", &[r("value")]),
+    yes(Spectrum, "srgb", &[r("color"), r("unbounded")]),
+    yes(Spectrum, "d65", &[r("scale"), r("color")]),
+    later(Spectrum, "regular", SPECTRAL),
+    later(Spectrum, "irregular", SPECTRAL),
+    later(Spectrum, "blackbody", SPECTRAL),
+    later(Spectrum, "rawconstant", "raw constant textures"),
+    // ----- emitters
+    yes(Emitter, "area", &[r("radiance"), SAMPLING_WEIGHT]),
+    yes(Emitter, "constant", &[r("radiance"), SAMPLING_WEIGHT]),
+    yes(
+        Emitter,
+        "point",
+        &[
+            r("intensity"),
+            r("position"),
+            r("to_world"),
+            SAMPLING_WEIGHT,
+        ],
+    ),
+    yes(
+        Emitter,
+        "directional",
+        &[
+            r("irradiance"),
+            r("direction"),
+            r("to_world"),
+            SAMPLING_WEIGHT,
+        ],
+    ),
+    partly(
+        Emitter,
+        "envmap",
+        "nearest-texel lookup (Mitsuba interpolates bilinearly); no .hdr files, no nested bitmap",
+        &[
+            r("filename"),
+            r("scale"),
+            r("to_world"),
+            warn("filter_type", "snell looks environment maps up per texel"),
+            warn("mis_compensation", "snell samples the map by luminance"),
+            SAMPLING_WEIGHT,
+        ],
+    ),
+    later(Emitter, "spot", RENDERER),
+    later(Emitter, "projector", RENDERER),
+    later(Emitter, "directionalarea", RENDERER),
+    later(Emitter, "sunsky", RENDERER),
+    later(Emitter, "timed_sunsky", RENDERER),
+    // ----- sensors
+    partly(
+        Sensor,
+        "perspective",
+        "principal_point_offset_x/y other than 0",
+        &[
+            r("to_world"),
+            r("fov"),
+            r("fov_axis"),
+            r("focal_length"),
+            r("near_clip"),
+            r("far_clip"),
+            quiet(
+                "focus_distance",
+                "a pinhole camera has everything in focus (Mitsuba reads it on every projective sensor)",
+            ),
+            PRINCIPAL_X,
+            PRINCIPAL_Y,
+            SHUTTER_OPEN,
+            SHUTTER_CLOSE,
+            SRF,
+        ],
+    ),
+    partly(
+        Sensor,
+        "thinlens",
+        "principal_point_offset_x/y other than 0",
+        &[
+            r("to_world"),
+            r("fov"),
+            r("fov_axis"),
+            r("focal_length"),
+            r("near_clip"),
+            r("far_clip"),
+            r("aperture_radius"),
+            r("focus_distance"),
+            PRINCIPAL_X,
+            PRINCIPAL_Y,
+            SHUTTER_OPEN,
+            SHUTTER_CLOSE,
+            SRF,
+        ],
+    ),
+    later(Sensor, "orthographic", RENDERER),
+    later(Sensor, "radiancemeter", RENDERER),
+    later(Sensor, "irradiancemeter", RENDERER),
+    later(Sensor, "distant", RENDERER),
+    later(Sensor, "batch", RENDERER),
+    // ----- films
+    partly(
+        Film,
+        "hdrfilm",
+        "crop_offset_x/y, crop_width/height",
+        &[
+            r("width"),
+            r("height"),
+            warn(
+                "file_format",
+                "the output format follows the -o file's extension",
+            ),
+            warn("pixel_format", "snell writes RGB"),
+            warn("component_format", "snell writes 32-bit float EXR"),
+            warn(
+                "sample_border",
+                "snell's filter importance sampling needs no border",
+            ),
+            warn("compensate", "snell accumulates exactly (fixed point)"),
+            warn("banner", "snell draws no banner"),
+            warn(
+                "high_quality_edges",
+                "snell's filter importance sampling needs no border",
+            ),
+            not_yet("crop_offset_x", "film crops (use `snell render --crop`)"),
+            not_yet("crop_offset_y", "film crops (use `snell render --crop`)"),
+            not_yet("crop_width", "film crops (use `snell render --crop`)"),
+            not_yet("crop_height", "film crops (use `snell render --crop`)"),
+        ],
+    ),
+    later(Film, "specfilm", "a spectral mode"),
+    // ----- reconstruction filters
+    partly(
+        RFilter,
+        "box",
+        "radius other than 0.5",
+        &[not_yet("radius", "a box filter radius other than 0.5")],
+    ),
+    yes(RFilter, "tent", &[r("radius")]),
+    yes(RFilter, "gaussian", &[r("stddev")]),
+    later(RFilter, "mitchell", RENDERER),
+    later(RFilter, "catmullrom", RENDERER),
+    later(RFilter, "lanczos", RENDERER),
+    // ----- samplers
+    yes(Sampler, "independent", &[r("sample_count"), r("seed")]),
+    partly(
+        Sampler,
+        "stratified",
+        "draws independent samples (same expected image)",
+        &[
+            r("sample_count"),
+            r("seed"),
+            warn("jitter", "snell draws independent samples"),
+        ],
+    ),
+    partly(
+        Sampler,
+        "multijitter",
+        "draws independent samples (same expected image)",
+        &[
+            r("sample_count"),
+            r("seed"),
+            warn("jitter", "snell draws independent samples"),
+        ],
+    ),
+    later(Sampler, "orthogonal", RENDERER),
+    later(Sampler, "ldsampler", RENDERER),
+    // ----- integrators
+    yes(
+        Integrator,
+        "path",
+        &[r("max_depth"), r("rr_depth"), r("hide_emitters")],
+    ),
+    yes(
+        Integrator,
+        "direct",
+        &[
+            warn(
+                "emitter_samples",
+                "snell takes one light and one BSDF sample per pixel sample (the same expected image)",
+            ),
+            warn(
+                "bsdf_samples",
+                "snell takes one light and one BSDF sample per pixel sample (the same expected image)",
+            ),
+            warn(
+                "shading_samples",
+                "snell takes one light and one BSDF sample per pixel sample (the same expected image)",
+            ),
+            r("hide_emitters"),
+        ],
+    ),
+    partly(
+        Integrator,
+        "moment",
+        "renders its nested integrator; the moment (mean, second moment) channels are not written",
+        &[],
+    ),
+    Plugin {
+        kind: Integrator,
+        name: "whitted",
+        support: Support::Extension(
+            "the deterministic reflect/refract tree with direct light on diffuse surfaces",
+        ),
+        params: &[r("max_depth")],
+    },
+    later(Integrator, "volpath", MEDIA),
+    later(Integrator, "volpathmis", MEDIA),
+    later(Integrator, "ptracer", RENDERER),
+    later(Integrator, "aov", RENDERER),
+    later(Integrator, "depth", RENDERER),
+    later(Integrator, "stokes", "a polarized mode"),
+    later(Integrator, "prb", "differentiable rendering"),
+    later(Integrator, "prb_basic", "differentiable rendering"),
+    later(Integrator, "prbvolpath", "differentiable rendering"),
+    later(Integrator, "direct_projective", "differentiable rendering"),
+    later(Integrator, "prb_projective", "differentiable rendering"),
+    // ----- media, phase functions, volumes
+    later(Medium, "homogeneous", MEDIA),
+    later(Medium, "heterogeneous", MEDIA),
+    later(Phase, "isotropic", MEDIA),
+    later(Phase, "hg", MEDIA),
+    later(Phase, "rayleigh", MEDIA),
+    later(Phase, "sggx", MEDIA),
+    later(Phase, "tabphase", MEDIA),
+    later(Phase, "blendphase", MEDIA),
+    later(Volume, "constvolume", MEDIA),
+    later(Volume, "gridvolume", MEDIA),
+];
+
+/// The plugin `name` of `kind`, if Mitsuba 3.9 (or snell, as an extension) has it.
+pub fn lookup(kind: Kind, name: &str) -> Option<&'static Plugin> {
+    PLUGINS.iter().find(|p| p.kind == kind && p.name == name)
+}
+
+/// Every plugin of `kind`.
+pub fn of_kind(kind: Kind) -> impl Iterator<Item = &'static Plugin> {
+    PLUGINS.iter().filter(move |p| p.kind == kind)
+}
+
+/// The generated support table of `docs/scene-format.md` (between its markers).
+pub fn support_table_markdown() -> String {
+    let mut s = String::new();
+    s.push_str("| kind | plugin | snell | parameters snell accepts |\n|---|---|---|---|\n");
+    for kind in Kind::ALL {
+        for p in of_kind(kind) {
+            let support = match p.support {
+                Support::Yes => "supported".to_string(),
+                Support::Partly(m) => format!("partly: not {m}"),
+                Support::NotYet(n) => format!("not yet (needs {n})"),
+                Support::Extension(w) => format!("snell's extension: {w}"),
+            };
+            let params: Vec<String> = p
+                .params
+                .iter()
+                .map(|q| match q.used {
+                    Use::Read => format!("`{}`", q.name),
+                    Use::Warn(_) => format!("`{}` (ignored, warning)", q.name),
+                    Use::Quiet(_) => format!("`{}` (no effect)", q.name),
+                    Use::NotYet(_) => format!("`{}` (not yet)", q.name),
+                    Use::Extension => format!("`{}` (snell's extension)", q.name),
+                })
+                .collect();
+            s.push_str(&format!(
+                "| {} | `{}` | {} | {} |\n",
+                kind.tag(),
+                p.name,
+                support,
+                if params.is_empty() {
+                    "—".to_string()
+                } else {
+                    params.join(", ")
+                }
+            ));
+        }
+    }
+    s
+}

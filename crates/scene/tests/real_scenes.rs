@@ -1,0 +1,119 @@
+//! Every public Mitsuba 3 scene of `../shared/real-scenes/` (written by other people; see its
+//! README.md and manifest.tsv) loads unedited, or fails with "not supported yet" naming a plugin that
+//! belongs to the materials or media issues or to a renderer feature snell lacks. The folder must
+//! exist: a missing folder is a failure, not a skip.
+
+use std::path::PathBuf;
+
+/// Plugins whose absence may stop a real scene: the materials and media issues' plugins, and the
+/// renderer features listed as needed (cylinder, instancing, spot/projector lights, ptracer, …).
+const EXPECTED_BLOCKERS: &[&str] = &[
+    // materials issue
+    "roughdielectric",
+    "roughconductor",
+    "plastic",
+    "roughplastic",
+    "principled",
+    "principledthin",
+    "blendbsdf",
+    "mask",
+    "bumpmap",
+    "normalmap",
+    "null",
+    // media issue
+    "homogeneous",
+    "heterogeneous",
+    "volpath",
+    "volpathmis",
+    "<medium>",
+    // renderer features
+    "cylinder",
+    "shapegroup",
+    "instance",
+    "spot",
+    "projector",
+    "ptracer",
+];
+
+pub fn real_scenes_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/real-scenes")
+}
+
+/// One line of manifest.tsv: name, main XML path, `-D` defines.
+pub type Entry = (String, PathBuf, Vec<(String, String)>);
+
+/// The scenes of manifest.tsv.
+pub fn manifest() -> Vec<Entry> {
+    let dir = real_scenes_dir();
+    let text = std::fs::read_to_string(dir.join("manifest.tsv")).unwrap_or_else(|e| {
+        panic!(
+            "{}: the real-scene folder is missing or unreadable ({e}); it must exist next to the \
+             repository (../shared/real-scenes)",
+            dir.display()
+        )
+    });
+    text.lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .map(|l| {
+            let f: Vec<&str> = l.split('\t').collect();
+            let defines = f
+                .get(2)
+                .map(|d| {
+                    d.split("-D")
+                        .map(str::trim)
+                        .filter(|s| !s.is_empty())
+                        .map(|kv| snell_scene::parse_define(kv).unwrap())
+                        .collect()
+                })
+                .unwrap_or_default();
+            (f[0].to_string(), dir.join(f[1]), defines)
+        })
+        .collect()
+}
+
+#[test]
+fn every_real_scene_loads_or_names_a_known_blocker() {
+    let scenes = manifest();
+    assert!(
+        scenes.len() >= 14,
+        "{} scenes in the manifest",
+        scenes.len()
+    );
+    let mut unexpected = Vec::new();
+    let mut loaded = 0;
+    for (name, path, defines) in &scenes {
+        match snell_scene::load_file(path, defines) {
+            Ok((scene, warnings)) => {
+                loaded += 1;
+                eprintln!(
+                    "{name}: loads ({}x{}, {} shapes, integrator {}, {} warnings)",
+                    scene.camera.width(),
+                    scene.camera.height(),
+                    scene.geometry().shapes().len(),
+                    scene.integrator.name(),
+                    warnings.len()
+                );
+                for w in &warnings {
+                    eprintln!("    warning: {w}");
+                }
+            }
+            Err(e) => {
+                let msg = e.to_string();
+                eprintln!("{name}: {msg}");
+                let known = msg.contains("not supported yet")
+                    && EXPECTED_BLOCKERS
+                        .iter()
+                        .any(|b| msg.contains(&format!("'{b}'")) || msg.contains(b));
+                if !known {
+                    unexpected.push(format!("{name}: {msg}"));
+                }
+            }
+        }
+    }
+    eprintln!("{loaded} of {} real scenes load", scenes.len());
+    assert!(
+        unexpected.is_empty(),
+        "real scenes failed for reasons outside the materials/media issues and the listed renderer features:\n{}",
+        unexpected.join("\n")
+    );
+}
