@@ -189,6 +189,8 @@ impl<'a> Builder<'a> {
                 "emitter" => self.top_emitter(c)?,
                 "sensor" => {
                     if self.camera_seen {
+                        // Mitsuba builds every sensor: its type must still be one snell loads.
+                        plugin_type(c)?;
                         self.warnings.push(Warning {
                             location: c.loc.clone(),
                             message: "a second <sensor> is ignored: snell renders the first".into(),
@@ -231,7 +233,19 @@ impl<'a> Builder<'a> {
                         }
                     }
                 }
-                "medium" | "phase" | "volume" => {
+                "medium" | "phase" | "volume" | "film" | "rfilter" | "sampler" => {
+                    // Named by the table (e.g. 'homogeneous' is not supported yet).
+                    let spec = plugin_type(c)?;
+                    if matches!(c.tag.as_str(), "film" | "rfilter" | "sampler") {
+                        self.warnings.push(Warning {
+                            location: c.loc.clone(),
+                            message: format!(
+                                "a <{}> '{}' outside a <sensor> is never used",
+                                c.tag, spec.name
+                            ),
+                        });
+                        continue;
+                    }
                     return Err(unsupported(
                         &c.loc,
                         format!("<{}> (participating media)", c.tag),
@@ -825,8 +839,10 @@ impl<'a> Builder<'a> {
             .string_opt("filename")?
             .ok_or_else(|| missing(p, "filename"))?;
         let face_normals = p.bool("face_normals", false)?;
+        // Mitsuba flips OBJ texture coordinates by default, PLY ones only when asked.
         let flip_uv = match ty {
             "obj" => p.bool("flip_tex_coords", true)?,
+            "ply" => p.bool("flip_tex_coords", false)?,
             _ => false,
         };
         let shape_index = match ty {

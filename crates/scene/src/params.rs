@@ -140,11 +140,15 @@ pub(crate) fn plugin_type(e: &Elem) -> Result<&'static Plugin, SceneError> {
             Support::NotYet(needs) => Err(SceneError::Unsupported {
                 location: t.loc.clone(),
                 what: format!("{} type '{ty}' (a Mitsuba 3 plugin)", e.tag),
-                hint: Some(format!(
-                    "it needs {needs}; supported {} types: {}",
-                    e.tag,
-                    loadable.join(", ")
-                )),
+                hint: Some(if loadable.is_empty() {
+                    format!("it needs {needs}")
+                } else {
+                    format!(
+                        "it needs {needs}; supported {} types: {}",
+                        e.tag,
+                        loadable.join(", ")
+                    )
+                }),
             }),
         },
         None => Err(SceneError::Unknown {

@@ -5,7 +5,7 @@
 //! test fails when the committed page differs, so the page cannot drift from the loader.
 
 /// An element kind: the XML tag a plugin is declared with.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Kind {
     /// `<bsdf>`
     Bsdf,
@@ -210,7 +210,10 @@ const PRINCIPAL_X: Param = r("principal_point_offset_x");
 const PRINCIPAL_Y: Param = r("principal_point_offset_y");
 const SHUTTER_OPEN: Param = warn("shutter_open", "snell renders static scenes");
 const SHUTTER_CLOSE: Param = warn("shutter_close", "snell renders static scenes");
-const SRF: Param = warn("srf", "snell renders in RGB");
+const SRF: Param = not_yet(
+    "srf",
+    "a spectral response function needs a spectral mode (Mitsuba's scalar_rgb rejects it too)",
+);
 
 const MEDIA: &str = "participating media (the media issue)";
 const MATERIALS: &str = "the materials issue";
@@ -267,6 +270,7 @@ pub static PLUGINS: &[Plugin] = &[
         &[
             r("filename"),
             r("face_normals"),
+            r("flip_tex_coords"),
             r("to_world"),
             r("flip_normals"),
             SILHOUETTE,
@@ -310,7 +314,7 @@ pub static PLUGINS: &[Plugin] = &[
     partly(
         Bsdf,
         "thindielectric",
-        "specular_reflectance/specular_transmittance other than 1",
+        "specular_reflectance and specular_transmittance other than 1",
         &[
             r("int_ior"),
             r("ext_ior"),
@@ -352,7 +356,7 @@ pub static PLUGINS: &[Plugin] = &[
     partly(
         Texture,
         "bitmap",
-        "filter_type other than bilinear, wrap_mode other than repeat",
+        "filter_type other than bilinear and wrap_mode other than repeat (warnings), textured parameters other than a diffuse reflectance",
         &[
             r("filename"),
             r("raw"),
@@ -398,12 +402,11 @@ pub static PLUGINS: &[Plugin] = &[
     partly(
         Emitter,
         "envmap",
-        "nearest-texel lookup (Mitsuba interpolates bilinearly); no .hdr files, no nested bitmap",
+        "bilinear lookup (snell looks up the nearest texel), .hdr files, a nested bitmap",
         &[
             r("filename"),
             r("scale"),
             r("to_world"),
-            warn("filter_type", "snell looks environment maps up per texel"),
             warn("mis_compensation", "snell samples the map by luminance"),
             SAMPLING_WEIGHT,
         ],
@@ -465,7 +468,7 @@ pub static PLUGINS: &[Plugin] = &[
     partly(
         Film,
         "hdrfilm",
-        "crop_offset_x/y, crop_width/height",
+        "crop_offset_x/y and crop_width/height",
         &[
             r("width"),
             r("height"),
@@ -481,10 +484,6 @@ pub static PLUGINS: &[Plugin] = &[
             ),
             warn("compensate", "snell accumulates exactly (fixed point)"),
             warn("banner", "snell draws no banner"),
-            warn(
-                "high_quality_edges",
-                "snell's filter importance sampling needs no border",
-            ),
             not_yet("crop_offset_x", "film crops (use `snell render --crop`)"),
             not_yet("crop_offset_y", "film crops (use `snell render --crop`)"),
             not_yet("crop_width", "film crops (use `snell render --crop`)"),
@@ -493,12 +492,7 @@ pub static PLUGINS: &[Plugin] = &[
     ),
     later(Film, "specfilm", "a spectral mode"),
     // ----- reconstruction filters
-    partly(
-        RFilter,
-        "box",
-        "radius other than 0.5",
-        &[not_yet("radius", "a box filter radius other than 0.5")],
-    ),
+    yes(RFilter, "box", &[]),
     yes(RFilter, "tent", &[r("radius")]),
     yes(RFilter, "gaussian", &[r("stddev")]),
     later(RFilter, "mitchell", RENDERER),
@@ -509,7 +503,7 @@ pub static PLUGINS: &[Plugin] = &[
     partly(
         Sampler,
         "stratified",
-        "draws independent samples (same expected image)",
+        "stratification (snell draws independent samples: the same expected image)",
         &[
             r("sample_count"),
             r("seed"),
@@ -519,7 +513,7 @@ pub static PLUGINS: &[Plugin] = &[
     partly(
         Sampler,
         "multijitter",
-        "draws independent samples (same expected image)",
+        "stratification (snell draws independent samples: the same expected image)",
         &[
             r("sample_count"),
             r("seed"),
@@ -556,7 +550,7 @@ pub static PLUGINS: &[Plugin] = &[
     partly(
         Integrator,
         "moment",
-        "renders its nested integrator; the moment (mean, second moment) channels are not written",
+        "the moment channels (snell renders the first nested integrator)",
         &[],
     ),
     Plugin {
@@ -609,7 +603,7 @@ pub fn support_table_markdown() -> String {
         for p in of_kind(kind) {
             let support = match p.support {
                 Support::Yes => "supported".to_string(),
-                Support::Partly(m) => format!("partly: not {m}"),
+                Support::Partly(m) => format!("partly; missing: {m}"),
                 Support::NotYet(n) => format!("not yet (needs {n})"),
                 Support::Extension(w) => format!("snell's extension: {w}"),
             };

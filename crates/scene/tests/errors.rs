@@ -125,7 +125,12 @@ fn unsupported_mitsuba_plugins_are_errors_not_substitutes() {
         );
     }
     let e = err(&scene(r#"<medium type="homogeneous" id="m"/>"#));
-    check(&e, 3, 1, &["<medium>", "not supported yet"]);
+    check(
+        &e,
+        3,
+        15,
+        &["medium type 'homogeneous'", "not supported yet"],
+    );
     let e = err(&scene(
         r#"<shape type="sphere"><ref name="interior" id="m"/></shape><medium type="homogeneous" id="m"/>"#,
     ));
