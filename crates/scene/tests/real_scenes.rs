@@ -3,8 +3,6 @@
 //! belongs to the materials or media issues or to a renderer feature snell lacks. The folder must
 //! exist: a missing folder is a failure, not a skip.
 
-use std::path::PathBuf;
-
 /// Plugins whose absence may stop a real scene: the materials and media issues' plugins, and the
 /// renderer features listed as needed (cylinder, instancing, spot/projector lights, ptracer, …).
 const EXPECTED_BLOCKERS: &[&str] = &[
@@ -35,41 +33,8 @@ const EXPECTED_BLOCKERS: &[&str] = &[
     "ptracer",
 ];
 
-pub fn real_scenes_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/real-scenes")
-}
-
-/// One line of manifest.tsv: name, main XML path, `-D` defines.
-pub type Entry = (String, PathBuf, Vec<(String, String)>);
-
-/// The scenes of manifest.tsv.
-pub fn manifest() -> Vec<Entry> {
-    let dir = real_scenes_dir();
-    let text = std::fs::read_to_string(dir.join("manifest.tsv")).unwrap_or_else(|e| {
-        panic!(
-            "{}: the real-scene folder is missing or unreadable ({e}); it must exist next to the \
-             repository (../shared/real-scenes)",
-            dir.display()
-        )
-    });
-    text.lines()
-        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
-        .map(|l| {
-            let f: Vec<&str> = l.split('\t').collect();
-            let defines = f
-                .get(2)
-                .map(|d| {
-                    d.split("-D")
-                        .map(str::trim)
-                        .filter(|s| !s.is_empty())
-                        .map(|kv| snell_scene::parse_define(kv).unwrap())
-                        .collect()
-                })
-                .unwrap_or_default();
-            (f[0].to_string(), dir.join(f[1]), defines)
-        })
-        .collect()
-}
+mod common;
+use common::manifest;
 
 #[test]
 fn every_real_scene_loads_or_names_a_known_blocker() {

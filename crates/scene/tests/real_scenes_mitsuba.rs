@@ -1,0 +1,109 @@
+//! Agreement with Mitsuba 3 for every real scene of `../shared/real-scenes/` that snell loads: the
+//! scene file is loaded unedited (with the manifest's defines), rendered by snell at 64 spp, and
+//! compared with Mitsuba 3.9.1's renders of the same file (`tests/references/real_*`, made by
+//! `scripts/reference/render_real_scenes.py`):
+//!
+//! - the image mean (per channel) is within 1% of the high-sample Mitsuba reference;
+//! - snell's per-pixel RMSE against the reference is at most 1.25× the RMSE of an independent
+//!   Mitsuba render at the same sample count (seed 1).
+//!
+//! Large films are compared on a window (the same window of the same film in both renderers).
+//!
+//! A scene may be marked with a known renderer gap (a change issue 9 still needs in `crates/render`):
+//! its figures are printed and only a looser mean bound (3%) is asserted, until the renderer change
+//! lands and the mark is removed. `thindielectric_water_matpreview` is one: its 512 × 256 environment
+//! map is looked up at the nearest texel by snell and bilinearly (with Mitsuba's texel mapping) by
+//! Mitsuba, so the glass's sharp reflections of the map's bright window differ in place and colour
+//! (blocks elsewhere agree to a few tenths of a percent). Measured at 512 spp it is a bias, not noise:
+//! mean −1.5%, RMSE below Mitsuba's own 64-spp RMSE.
+
+mod common;
+
+use snell_render::image_io::{Image, image_stats, read_exr_rgb, rmse};
+use std::path::PathBuf;
+
+const SPP: u32 = 64;
+/// Scene name, crop window `[x0, y0, x1, y1)` of its film (None: the whole film; keep in sync with
+/// `scripts/reference/render_real_scenes.py`), and the known renderer gap, if any.
+/// A compared scene: name, crop window, known renderer gap.
+type Compared = (&'static str, Option<[u32; 4]>, Option<&'static str>);
+const SCENES: &[Compared] = &[
+    (
+        "thindielectric_water_matpreview",
+        Some([360, 270, 600, 450]),
+        Some("envmap: nearest-texel lookup, Mitsuba interpolates bilinearly"),
+    ),
+    ("directional_floating_sphere", None, None),
+];
+
+fn read(path: &std::path::Path) -> Image {
+    read_exr_rgb(path).unwrap_or_else(|e| panic!("reading {}: {e}", path.display()))
+}
+
+#[test]
+fn loading_real_scenes_agree_with_mitsuba3() {
+    let refs = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/references");
+    let manifest = common::manifest();
+    let mut failures = Vec::new();
+    for (name, crop, gap) in SCENES {
+        let (_, path, defines) = manifest
+            .iter()
+            .find(|(n, _, _)| n == name)
+            .unwrap_or_else(|| panic!("{name} is not in the manifest"));
+        let (scene, _) = snell_scene::load_file(path, defines).unwrap_or_else(|e| panic!("{e}"));
+        let mut settings = scene.settings.clone();
+        // `SNELL_REAL_SPP=n` renders at n spp instead (to tell bias from noise while debugging; the
+        // RMSE criterion only holds at the test's sample count).
+        settings.spp = std::env::var("SNELL_REAL_SPP")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(SPP);
+        settings.seed = 0;
+        settings.crop = *crop;
+        let (film, stats) = scene
+            .render(&settings)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(stats.nonfinite, 0, "{name}: non-finite samples");
+        let image = film.crop_image();
+        // `SNELL_DUMP_DIR=dir` writes snell's image there (to look at a disagreement).
+        if let Some(dir) = std::env::var_os("SNELL_DUMP_DIR") {
+            let out = PathBuf::from(dir).join(format!("real_{name}_snell.exr"));
+            snell_render::image_io::write_image(&out, &image, 0.0).unwrap();
+        }
+        let reference = read(&refs.join(format!("real_{name}_ref.exr")));
+        let independent = read(&refs.join(format!("real_{name}_spp{SPP}_seed1.exr")));
+        let (ms, _) = image_stats(&image);
+        let (mr, _) = image_stats(&reference);
+        let (ms, mr) = (ms.to_array(), mr.to_array());
+        let mean_error = (0..3)
+            .map(|c| (ms[c] / mr[c] - 1.0).abs())
+            .fold(0.0, f32::max);
+        let rs = rmse(&image, &reference).unwrap();
+        let rm = rmse(&independent, &reference).unwrap();
+        let line = format!(
+            "{name}: mean snell {ms:?} vs Mitsuba {mr:?} (worst channel {:+.2}%); RMSE snell {rs:.5} \
+             vs independent Mitsuba {rm:.5} at {SPP} spp (ratio {:.3})",
+            100.0 * mean_error,
+            rs / rm
+        );
+        match gap {
+            None => {
+                eprintln!("{line}");
+                if mean_error > 0.01 || rs / rm > 1.25 {
+                    failures.push(line);
+                }
+            }
+            Some(why) => {
+                eprintln!("{line} [known renderer gap: {why}]");
+                if mean_error > 0.03 {
+                    failures.push(format!("{line} (beyond the 3% allowed for the gap: {why})"));
+                }
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "snell and Mitsuba 3 disagree:\n{}",
+        failures.join("\n")
+    );
+}

@@ -1,0 +1,112 @@
+"""Renders the real Mitsuba 3 scenes of ../shared/real-scenes that snell loads into the references of
+crates/scene/tests/real_scenes_mitsuba.rs: for each, a high-sample reference (seed 0) and an
+independent render at the test's sample count (seed 1), as RGB half-float EXR in tests/references/.
+
+Each scene file is loaded unedited (with the manifest's defines). Large films are compared on a crop
+window (both renderers render the same window of the same film: Mitsuba through a copy of the scene's
+own sensor with crop_* set, snell through RenderSettings::crop). Scenes whose integrator is `moment`
+are compared on the RGB image (the first three channels; moment adds its own after them), which is
+the nested integrator's image, the one snell renders.
+
+    python3 -m venv /tmp/mitsuba-venv && /tmp/mitsuba-venv/bin/pip install mitsuba==3.9.1 numpy
+    /tmp/mitsuba-venv/bin/python scripts/reference/render_real_scenes.py [--ref-spp 1024] [scene ...]
+"""
+import argparse
+import os
+import sys
+import time
+
+import mitsuba as mi
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+REAL = os.path.join(os.path.dirname(ROOT), "shared", "real-scenes")
+TEST_SPP = 64  # the sample count of crates/scene/tests/real_scenes_mitsuba.rs
+# name -> crop window (x0, y0, x1, y1) of the scene's film, or None for the whole film. Keep in
+# sync with the test.
+SCENES = {
+    "thindielectric_water_matpreview": (360, 270, 600, 450),
+    "directional_floating_sphere": None,
+}
+
+
+def manifest():
+    out = {}
+    with open(os.path.join(REAL, "manifest.tsv")) as f:
+        for line in f:
+            parts = line.rstrip("\n").split("\t")
+            if len(parts) < 2:
+                continue
+            defines = {}
+            if len(parts) > 2 and parts[2].strip():
+                for kv in parts[2].split("-D"):
+                    kv = kv.strip()
+                    if kv:
+                        k, v = kv.split("=", 1)
+                        defines[k.strip()] = v.strip()
+            out[parts[0]] = (os.path.join(REAL, parts[1]), defines)
+    return out
+
+
+def cropped_sensor(scene, crop):
+    """The scene's own sensor with a crop window: same transform, field of view and filter."""
+    sensor = scene.sensors()[0]
+    film = sensor.film()
+    params = mi.traverse(sensor)
+    size = film.size()
+    x0, y0, x1, y1 = crop
+    return mi.load_dict({
+        "type": "perspective",
+        "to_world": sensor.world_transform(),
+        "fov": float(params["x_fov"][0] if hasattr(params["x_fov"], "__len__") else params["x_fov"]),
+        "fov_axis": "x",
+        "near_clip": float(sensor.near_clip()),
+        "far_clip": float(sensor.far_clip()),
+        "film": {
+            "type": "hdrfilm",
+            "width": int(size[0]), "height": int(size[1]),
+            "crop_offset_x": x0, "crop_offset_y": y0,
+            "crop_width": x1 - x0, "crop_height": y1 - y0,
+            "rfilter": {"type": "gaussian"},
+        },
+    })
+
+
+def render(path, defines, crop, spp, seed):
+    mi.set_variant("scalar_rgb")
+    scene = mi.load_file(path, optimize=False, **defines)
+    sensor = cropped_sensor(scene, crop) if crop else scene.sensors()[0]
+    t = time.time()
+    img = np.array(mi.render(scene, sensor=sensor, spp=spp, seed=seed))
+    # The first three channels are the RGB image (after them, `moment` adds its channels: the
+    # nested integrator's mean, in XYZ, and second moment).
+    return img[:, :, :3].astype(np.float32), time.time() - t
+
+
+def write(img, path):
+    bmp = mi.Bitmap(img, mi.Bitmap.PixelFormat.RGB)
+    bmp = bmp.convert(pixel_format=mi.Bitmap.PixelFormat.RGB, component_format=mi.Struct.Type.Float16)
+    bmp.write(path)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--ref-spp", type=int, default=1024)
+    ap.add_argument("scenes", nargs="*", default=list(SCENES))
+    a = ap.parse_args()
+    out = os.path.join(ROOT, "tests", "references")
+    m = manifest()
+    print(f"mitsuba {mi.__version__}, scalar_rgb", file=sys.stderr)
+    for name in a.scenes:
+        path, defines = m[name]
+        crop = SCENES[name]
+        ref, t_ref = render(path, defines, crop, a.ref_spp, 0)
+        write(ref, os.path.join(out, f"real_{name}_ref.exr"))
+        ind, t_ind = render(path, defines, crop, TEST_SPP, 1)
+        write(ind, os.path.join(out, f"real_{name}_spp{TEST_SPP}_seed1.exr"))
+        print(f"{name}: reference {a.ref_spp} spp in {t_ref:.1f} s; {TEST_SPP} spp seed 1 in {t_ind:.2f} s; "
+              f"mean {ref.reshape(-1, 3).mean(0)}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
