@@ -58,43 +58,91 @@ def _substitute(text: str, params: Mapping[str, str]) -> str:
     return _PARAM.sub(lambda m: params.get(m.group(1), m.group(0)), text)
 
 
-def _referenced_files(xml_path: Path, defines: Mapping[str, str], seen: set[Path]) -> None:
-    """Adds to ``seen`` the scene file and, recursively, every file its attribute values name (after
-    ``$name`` substitution) that exists relative to the directory of the file naming it: meshes,
-    textures, ``<include>``d files."""
-    xml_path = xml_path.resolve()
-    if xml_path in seen:
-        return
+def _lookup(dirs: Sequence[Path], value: str) -> Path | None:
+    """The first ``dirs`` entry holding ``value`` (Mitsuba's FileResolver), or None."""
+    if len(value) > 4096 or "\n" in value:
+        return None
+    p = Path(value)
+    try:
+        if p.is_absolute():
+            return p if p.exists() else None
+        for d in dirs:
+            if (d / p).exists():
+                return d / p
+    except OSError:
+        return None
+    return None
+
+
+def _read_xml(
+    xml_path: Path,
+    defines: Mapping[str, str],
+    params: dict,
+    parent_dirs: Sequence[Path],
+    seen: set[Path],
+    folders: set[Path],
+    plugin_names: list[str],
+    depth: int = 0,
+) -> list[Path]:
+    """Reads one XML file with the file-lookup rules of Mitsuba 3.9 (and snell's loader, see
+    ``docs/scene-format.md``): the file's folder list is its includer's list with its own folder in
+    front; each ``<path>`` directly in its ``<scene>`` puts a folder in front from then on; includes and
+    spectrum files resolve where they stand with that list. Every other attribute value is collected
+    in ``plugin_names``: plugin files (meshes, textures) resolve later with the main file's list.
+    Returns the file's final folder list."""
+    dirs = [xml_path.parent] + [d for d in parent_dirs if d != xml_path.parent]
+    if xml_path in seen or depth > 16:
+        return dirs
     seen.add(xml_path)
     try:
         root = ET.parse(xml_path).getroot()
     except (ET.ParseError, OSError):
-        return  # the loader reports it, with file:line:column, when the scene is loaded
-    params = {
-        e.get("name"): e.get("value", "")
-        for e in root.iter("default")
-        if e.get("name") is not None
-    }
-    params.update(defines)
-    base = xml_path.parent
+        return dirs  # the loader reports it, with file:line:column, when the scene is loaded
+    for e in root.iter("default"):
+        name = e.get("name")
+        if name is not None and name not in params:
+            params[name] = e.get("value", "")
+    top = {id(c) for c in root}
     for e in root.iter():
+        if e.tag == "path" and id(e) in top:
+            found = _lookup(dirs, _substitute(e.get("value", ""), params).strip())
+            if found is not None and found.is_dir():
+                found = found.resolve()
+                folders.add(found)
+                dirs = [found] + [d for d in dirs if d != found]
+            continue
+        if e.tag == "include":
+            found = _lookup(dirs, _substitute(e.get("filename", ""), params).strip())
+            if found is not None and found.is_file():
+                _read_xml(found.resolve(), defines, params, dirs, seen, folders, plugin_names,
+                          depth + 1)
+            continue
+        if e.tag == "spectrum" and e.get("filename"):
+            found = _lookup(dirs, _substitute(e.get("filename", ""), params).strip())
+            if found is not None and found.is_file():
+                seen.add(found.resolve())
+            continue
         for key, value in e.attrib.items():
             if key in ("name", "type", "id", "version") or not value or "\n" in value:
                 continue
-            value = _substitute(value, params).strip()
-            if len(value) > 4096:
-                continue
-            candidate = Path(value) if os.path.isabs(value) else base / value
-            try:
-                is_file = candidate.is_file()
-            except OSError:
-                is_file = False
-            if not is_file:
-                continue
-            if candidate.suffix.lower() == ".xml" or e.tag == "include":
-                _referenced_files(candidate, defines, seen)
-            else:
-                seen.add(candidate.resolve())
+            plugin_names.append(_substitute(value, params).strip())
+    return dirs
+
+
+def _referenced_files(
+    xml_path: Path, defines: Mapping[str, str], seen: set[Path], folders: set[Path] | None = None
+) -> None:
+    """Adds to ``seen`` the scene file and every file it references after ``$name`` substitution:
+    included XML files, spectrum files, and plugin files (meshes, textures, environment maps), each
+    looked up as snell's loader and Mitsuba 3 look it up; ``folders`` gets the ``<path>`` folders."""
+    params = dict(defines)
+    plugin_names: list[str] = []
+    folders = set() if folders is None else folders
+    main_dirs = _read_xml(xml_path.resolve(), defines, params, [], seen, folders, plugin_names)
+    for value in plugin_names:
+        found = _lookup(main_dirs, value)
+        if found is not None and found.is_file():
+            seen.add(found.resolve())
 
 
 @dataclass(frozen=True)
@@ -108,7 +156,8 @@ class SceneBundle:
     scene: str
     """The scene file's path relative to the bundle root."""
     files: Mapping[str, bytes] = field(repr=False)
-    """Relative path (``/``-separated) → content, the scene file included."""
+    """Relative path (``/``-separated) → content, the scene file included; a path ending in ``/`` is a
+    folder (a ``<path>`` folder that must exist)."""
     digest: str = ""
     """SHA-256 over the paths and contents: the cache key of the loaded scene on workers."""
 
@@ -126,17 +175,25 @@ class SceneBundle:
             raise FileNotFoundError(f"{scene_path}: no such scene file")
         sets = [defaults] if isinstance(defaults, Mapping) else list(defaults) or [{}]
         seen: set[Path] = set()
+        folders: set[Path] = set()
         for d in sets:
-            _referenced_files(scene_path, _defines(d), seen)
+            _referenced_files(scene_path, _defines(d), seen, folders)
         seen.update(Path(p).resolve() for p in extra_files)
         scene = scene_path.resolve()
-        root = Path(os.path.commonpath([str(p.parent) for p in seen]))
+        root = Path(os.path.commonpath([str(p.parent) for p in seen] + [str(f) for f in folders]))
         files = {}
         h = hashlib.sha256()
         for p in sorted(seen):
             rel = p.relative_to(root).as_posix()
             files[rel] = p.read_bytes()
             h.update(rel.encode() + b"\0" + hashlib.sha256(files[rel]).digest())
+        # <path> folders must exist on the workers even if no bundled file lies in them: an entry
+        # ending in "/" stands for a folder.
+        for f in sorted(folders):
+            rel = f.relative_to(root).as_posix().rstrip("/") + "/"
+            if rel != "./" and rel not in files:
+                files[rel] = b""
+                h.update(rel.encode() + b"\0")
         return cls(scene=scene.relative_to(root).as_posix(), files=files, digest=h.hexdigest())
 
     @property
@@ -149,6 +206,9 @@ class SceneBundle:
         directory = Path(directory)
         for rel, data in self.files.items():
             target = directory / rel
+            if rel.endswith("/"):
+                target.mkdir(parents=True, exist_ok=True)
+                continue
             target.parent.mkdir(parents=True, exist_ok=True)
             target.write_bytes(data)
         return directory / self.scene
