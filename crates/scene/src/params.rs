@@ -644,7 +644,7 @@ pub(crate) fn color_of(
             e.check_attrs(&["name", "value"])?;
             let a = e.required("value")?;
             let v = parse_list(&a.value, &a.loc, what)?;
-            match v[..] {
+            let c = match v[..] {
                 [g] => Color::splat(g as f32),
                 [r, g, b] => Color::new(r as f32, g as f32, b as f32),
                 _ => {
@@ -655,7 +655,18 @@ pub(crate) fn color_of(
                         "three numbers 'r, g, b' (or one for grey)",
                     ));
                 }
+            };
+            // Mitsuba's sRGB reflectance rejects components above 1 (a <float> or <spectrum>
+            // constant above 1 it accepts).
+            if role == Role::Reflectance && c.max_element() > 1.0 {
+                return Err(bad(
+                    &a.loc,
+                    what,
+                    format!("'{}'", a.value),
+                    "an RGB reflectance in [0, 1], as Mitsuba requires",
+                ));
             }
+            c
         }
         "spectrum" => {
             e.check_attrs(&["name", "value", "filename"])?;

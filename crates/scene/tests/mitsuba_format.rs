@@ -316,6 +316,18 @@ fn spectra_become_mitsubas_rgb_per_role() {
         r#"<shape type="sphere"><bsdf type="diffuse"><spectrum name="reflectance" value="400:2, 700:3"/></bsdf></shape>"#,
     );
     assert!(w.iter().any(|w| w.message.contains("clamped")), "{w:?}");
+    // An RGB reflectance above 1 is an error in Mitsuba; a float or constant spectrum is not.
+    let e = err(
+        r#"<shape type="sphere"><bsdf type="diffuse"><rgb name="reflectance" value="1.5, 0.2, 0.2"/></bsdf></shape>"#,
+    );
+    assert!(
+        e.to_string().contains("an RGB reflectance in [0, 1]"),
+        "{e}"
+    );
+    let (s, _) = load(
+        r#"<shape type="sphere"><bsdf type="diffuse"><float name="reflectance" value="1.5"/></bsdf></shape>"#,
+    );
+    assert_eq!(diffuse_reflectance(&s), snell_render::Color::splat(1.5));
     // Bad spectra name the token.
     let e = err(
         r#"<emitter type="constant"><spectrum name="radiance" value="400:1, 300:2"/></emitter>"#,
