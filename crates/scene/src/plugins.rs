@@ -222,8 +222,10 @@ const SPECTRAL: &str = "a spectral mode (Mitsuba's scalar_rgb cannot evaluate it
 
 use Kind::*;
 
-/// Every Mitsuba 3.9 plugin (the plugins shipped in the `mitsuba==3.9.1` wheel, plus the
-/// integrators Mitsuba defines in Python), and snell's extensions.
+/// Every Mitsuba 3.9 plugin (the plugins shipped in the `mitsuba==3.9.1` wheel, plus those Mitsuba
+/// registers from Python), and snell's extensions. `data/mitsuba_plugins.txt`, written from Mitsuba
+/// itself by `scripts/reference/mitsuba_plugins.py`, is the list `tests/plugin_list.rs` checks this
+/// against, both ways.
 pub static PLUGINS: &[Plugin] = &[
     // ----- shapes
     yes(
@@ -464,6 +466,7 @@ pub static PLUGINS: &[Plugin] = &[
     later(Sensor, "irradiancemeter", RENDERER),
     later(Sensor, "distant", RENDERER),
     later(Sensor, "batch", RENDERER),
+    later(Sensor, "flat_sensor", "Mitsuba's Python ray loader sensor"),
     // ----- films
     partly(
         Film,
@@ -572,6 +575,11 @@ pub static PLUGINS: &[Plugin] = &[
     later(Integrator, "prbvolpath", "differentiable rendering"),
     later(Integrator, "direct_projective", "differentiable rendering"),
     later(Integrator, "prb_projective", "differentiable rendering"),
+    later(
+        Integrator,
+        "volprim_rf_basic",
+        "volumetric primitives (differentiable rendering)",
+    ),
     // ----- media, phase functions, volumes
     later(Medium, "homogeneous", MEDIA),
     later(Medium, "heterogeneous", MEDIA),
