@@ -36,6 +36,13 @@ pub use error::{Location, SceneError, Warning};
 #[doc(hidden)]
 pub use serialized::{MeshArrays, write as write_serialized};
 
+/// Parses mesh `shape_index` of a `.serialized` file's bytes, for the fuzz target (`fuzz/`): the
+/// vertex and triangle counts, or the error the loader would report.
+#[doc(hidden)]
+pub fn parse_serialized(bytes: &[u8], shape_index: u32) -> Result<(usize, usize), String> {
+    serialized::read(bytes, shape_index).map(|m| (m.positions.len(), m.indices.len()))
+}
+
 use resolve::Resolver;
 use snell_render::scene::Scene;
 use std::collections::HashMap;

@@ -261,3 +261,67 @@ pub fn write(meshes: &[MeshArrays]) -> Vec<u8> {
     out.extend_from_slice(&(offsets.len() as u32).to_le_bytes());
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::Write;
+
+    /// One mesh whose compressed stream is `raw` (version 4).
+    fn file(raw: &[u8]) -> Vec<u8> {
+        let mut out = Vec::new();
+        out.extend_from_slice(&HEADER.to_le_bytes());
+        out.extend_from_slice(&4u16.to_le_bytes());
+        let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::default());
+        z.write_all(raw).unwrap();
+        out.extend(z.finish().unwrap());
+        out.extend_from_slice(&0u64.to_le_bytes());
+        out.extend_from_slice(&1u32.to_le_bytes());
+        out
+    }
+
+    fn raw(flags: u32, nv: u64, nt: u64, body: &[u8]) -> Vec<u8> {
+        let mut r = flags.to_le_bytes().to_vec();
+        r.extend_from_slice(b"n\0");
+        r.extend_from_slice(&nv.to_le_bytes());
+        r.extend_from_slice(&nt.to_le_bytes());
+        r.extend_from_slice(body);
+        r
+    }
+
+    #[test]
+    fn hostile_headers_are_errors_without_huge_allocations() {
+        // Counts far beyond the data.
+        let e = read(&file(&raw(0x1000, u64::MAX, 1, &[0; 64])), 0).unwrap_err();
+        assert!(e.contains("more than"), "{e}");
+        let e = read(&file(&raw(0x1000, 1 << 40, 1 << 40, &[])), 0).unwrap_err();
+        assert!(e.contains("more than"), "{e}");
+        // An index out of range.
+        let mut body = Vec::new();
+        for v in [0f32; 9] {
+            body.extend_from_slice(&v.to_le_bytes());
+        }
+        for i in [0u32, 1, 7] {
+            body.extend_from_slice(&i.to_le_bytes());
+        }
+        let e = read(&file(&raw(0x1000, 3, 1, &body)), 0).unwrap_err();
+        assert!(e.contains("uses vertex 7"), "{e}");
+        // Double precision positions, and the face-normal flag.
+        let mut body = Vec::new();
+        for v in [0f64, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 2.0, 0.0] {
+            body.extend_from_slice(&v.to_le_bytes());
+        }
+        for i in [0u32, 1, 2] {
+            body.extend_from_slice(&i.to_le_bytes());
+        }
+        let m = read(&file(&raw(DOUBLE | FACE_NORMALS, 3, 1, &body)), 0).unwrap();
+        assert_eq!(m.positions[1], Vec3::new(2.0, 0.0, 0.0));
+        assert!(m.face_normals && m.normals.is_none());
+        // Not the format, a wrong version, an unterminated name.
+        assert!(read(b"\x1c\x05\x04\x00", 0).is_err());
+        let mut f = file(&raw(0x1000, 3, 1, &body));
+        f[2] = 9;
+        assert!(read(&f, 0).unwrap_err().contains("version 9"));
+        assert!(read(&file(&[0, 0x10, 0, 0, b'n']), 0).is_err());
+    }
+}
