@@ -228,9 +228,10 @@ impl<'a> Builder<'a> {
                         "texture" => {
                             self.texture(c)?;
                         }
-                        _ => {
+                        "spectrum" => {
                             crate::params::check_spectrum(c, self.ids)?;
                         }
+                        other => return Err(internal(c, other)),
                     }
                 }
                 "medium" | "phase" | "volume" | "film" | "rfilter" | "sampler" => {
@@ -843,11 +844,13 @@ impl<'a> Builder<'a> {
         let flip_uv = match ty {
             "obj" => p.bool("flip_tex_coords", true)?,
             "ply" => p.bool("flip_tex_coords", false)?,
-            _ => false,
+            "serialized" => false,
+            other => return Err(internal(p.elem, other)),
         };
         let shape_index = match ty {
             "serialized" => p.int("shape_index", 0, 0..=i64::from(u32::MAX))? as u32,
-            _ => 0,
+            "obj" | "ply" => 0,
+            other => return Err(internal(p.elem, other)),
         };
         let path = self.resolver.resolve(&file);
         let ext_ok = path
