@@ -340,6 +340,15 @@ impl<'a> Builder<'a> {
                 )
             }
         };
+        // Mitsuba reads fov_axis only along with fov (and rejects it, unreferenced, otherwise).
+        if p.has("fov_axis") && !p.has("fov") {
+            return Err(SceneError::Structure {
+                location: p.loc_of("fov_axis"),
+                message: "'fov_axis' without 'fov': Mitsuba only reads it with 'fov' (the \
+                          focal_length field of view is diagonal)"
+                    .into(),
+            });
+        }
         let near = p.float_checked("near_clip", 1e-2, |v| v > 0.0, "a distance > 0")?;
         let far = p.float_checked("far_clip", 1e4, |v| v > 0.0, "a distance > 0")?;
         if near >= far {
@@ -350,7 +359,12 @@ impl<'a> Builder<'a> {
                 "a near_clip smaller than far_clip, as Mitsuba requires",
             ));
         }
-        for k in ["principal_point_offset_x", "principal_point_offset_y"] {
+        let offsets: &[&str] = match ty {
+            "perspective" => &["principal_point_offset_x", "principal_point_offset_y"],
+            "thinlens" => &[],
+            other => return Err(internal(e, other)),
+        };
+        for &k in offsets {
             let v = match k {
                 "principal_point_offset_x" => p.float("principal_point_offset_x", 0.0)?,
                 _ => p.float("principal_point_offset_y", 0.0)?,

@@ -441,10 +441,9 @@ pub static PLUGINS: &[Plugin] = &[
             SRF,
         ],
     ),
-    partly(
+    yes(
         Sensor,
         "thinlens",
-        "principal_point_offset_x/y other than 0",
         &[
             r("to_world"),
             r("fov"),
@@ -454,8 +453,6 @@ pub static PLUGINS: &[Plugin] = &[
             r("far_clip"),
             r("aperture_radius"),
             r("focus_distance"),
-            PRINCIPAL_X,
-            PRINCIPAL_Y,
             SHUTTER_OPEN,
             SHUTTER_CLOSE,
             SRF,

@@ -165,6 +165,25 @@ fn focus_distance_on_every_projective_sensor() {
     .err()
     .unwrap();
     assert!(e.to_string().contains("near_clip"), "{e}");
+    // Checked against Mitsuba 3.9.1: it reads fov_axis only with fov, and thinlens has no
+    // principal point offset; it rejects both as unreferenced.
+    let sensor = |body: &str| {
+        load_str(
+            &format!("<scene version=\"3.0.0\">{body}</scene>"),
+            "t.xml",
+            ".",
+            &[],
+        )
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default()
+    };
+    let e = sensor(r#"<sensor type="perspective"><string name="fov_axis" value="y"/></sensor>"#);
+    assert!(e.contains("'fov_axis' without 'fov'"), "{e}");
+    let e = sensor(
+        r#"<sensor type="thinlens"><float name="aperture_radius" value="1"/><float name="principal_point_offset_x" value="0"/></sensor>"#,
+    );
+    assert!(e.contains("unknown parameter of sensor 'thinlens'"), "{e}");
 }
 
 #[test]
