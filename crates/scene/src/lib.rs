@@ -12,8 +12,10 @@
 //! # Ok::<(), snell_scene::SceneError>(())
 //! ```
 //!
-//! What it owns: XML structure (`<default>`, `$name`, `-D`, `id`/`<ref>`, `<include>`), values and
-//! transforms, and the mapping of each supported plugin onto the renderer's types. What it must not
+//! What it owns: XML structure (`<default>`, `$name`, `-D`, `id`/`<ref>`, `<include>`, `<path>`
+//! and Mitsuba's file lookup), values, spectra and transforms, mesh files Mitsuba defines itself
+//! (`.serialized`), the table of every Mitsuba 3.9 plugin ([`plugins`]) that decides what is
+//! accepted, and the mapping of each supported plugin onto the renderer's types. What it must not
 //! know: how anything is rendered. Every problem is a [`SceneError`] with the file, line and column,
 //! what was found and what is accepted; harmless parameters that snell does not honour are
 //! [`Warning`]s. Nothing here panics on any input (the loader is fuzzed, see `fuzz/`).

@@ -11,11 +11,16 @@
 //!
 //! A scene may be marked with a known renderer gap (a change issue 9 still needs in `crates/render`):
 //! its figures are printed and only a looser mean bound (3%) is asserted, until the renderer change
-//! lands and the mark is removed. `thindielectric_water_matpreview` is one: its 512 × 256 environment
-//! map is looked up at the nearest texel by snell and bilinearly (with Mitsuba's texel mapping) by
-//! Mitsuba, so the glass's sharp reflections of the map's bright window differ in place and colour
-//! (blocks elsewhere agree to a few tenths of a percent). Measured at 512 spp it is a bias, not noise:
-//! mean −1.5%, RMSE below Mitsuba's own 64-spp RMSE.
+//! lands and the mark is removed. `thindielectric_water_matpreview` is one (mean −1.45%, RMSE ratio
+//! 1.75 at 64 spp; −1.5% at 512 spp, so a bias, not noise). Measured causes:
+//!
+//! - snell's `ThinDielectric` reflects (and evaluates Fresnel) about the *geometric* normal, Mitsuba
+//!   about the shading normal: on the smooth matpreview mesh snell's reflections are faceted. snell's
+//!   image is bit-identical with and without `face_normals` on the glass, and with `face_normals` set
+//!   on it (an edited copy, for the diagnosis only) Mitsuba gives mean 0.2585 instead of 0.2601,
+//!   within 0.24–0.43% of snell;
+//! - the environment map (512 × 256) is looked up at the nearest texel by snell and bilinearly by
+//!   Mitsuba: giving Mitsuba an 8× nearest-upsampled copy of the map moves its mean by −0.17%.
 
 mod common;
 
@@ -31,7 +36,10 @@ const SCENES: &[Compared] = &[
     (
         "thindielectric_water_matpreview",
         Some([360, 270, 600, 450]),
-        Some("envmap: nearest-texel lookup, Mitsuba interpolates bilinearly"),
+        Some(
+            "thindielectric reflects about the geometric normal (Mitsuba: the shading normal); \
+             envmap nearest-texel lookup (Mitsuba: bilinear)",
+        ),
     ),
     ("directional_floating_sphere", None, None),
 ];
