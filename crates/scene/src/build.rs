@@ -178,6 +178,8 @@ impl<'a> Builder<'a> {
         }
         for c in &root.children {
             match c.tag.as_str() {
+                // Another name for an object (handled with the ids).
+                "alias" => {}
                 "shape" => self.shape(c)?,
                 // An area emitter declared with an id is used through <ref> inside shapes.
                 "emitter"
@@ -267,6 +269,7 @@ impl<'a> Builder<'a> {
                         "default",
                         "include",
                         "path",
+                        "alias",
                     ];
                     return Err(SceneError::Unknown {
                         location: c.loc.clone(),

@@ -52,8 +52,35 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use xml::Elem;
 
-/// Collects every element with an `id` (except `<ref>`s), rejecting duplicates.
+/// Collects every element with an `id` (except `<ref>`s), rejecting duplicates, in document order;
+/// `<alias id="a" as="b"/>` makes `b` another name of the object `a` declared before it, as in Mitsuba.
 fn collect_ids<'a>(e: &'a Elem, ids: &mut HashMap<String, &'a Elem>) -> Result<(), SceneError> {
+    if e.tag == "alias" {
+        e.check_attrs(&["id", "as"])?;
+        let (src, dst) = (e.required("id")?, e.required("as")?);
+        if ids.contains_key(&dst.value) {
+            return Err(SceneError::Structure {
+                location: dst.loc.clone(),
+                message: format!("<alias>: the id '{}' already exists", dst.value),
+            });
+        }
+        let Some(&target) = ids.get(&src.value) else {
+            let known: Vec<&str> = ids.keys().map(String::as_str).collect();
+            return Err(SceneError::Unknown {
+                location: src.loc.clone(),
+                what: "object id in <alias> (it must be declared before the alias)".into(),
+                found: src.value.clone(),
+                suggestions: error::suggest(&src.value, known.iter().copied()),
+                accepted: {
+                    let mut k: Vec<String> = known.iter().map(|s| s.to_string()).collect();
+                    k.sort();
+                    k
+                },
+            });
+        };
+        ids.insert(dst.value.clone(), target);
+        return Ok(());
+    }
     if e.tag != "ref"
         && let Some(id) = e.attr("id")
     {

@@ -178,6 +178,9 @@ impl<'a> Params<'a> {
             pending: RefCell::new(Vec::new()),
         };
         for c in &elem.children {
+            if c.tag == "alias" {
+                continue; // handled with the ids
+            }
             // `<spectrum type="…">` is an object (a spectrum plugin); without a type, a value.
             let typed_spectrum = c.tag == "spectrum" && c.attr("type").is_some();
             if VALUE_TAGS.contains(&c.tag.as_str()) && !typed_spectrum {

@@ -79,6 +79,9 @@ struct Param {
 pub(crate) struct Reader {
     params: Vec<Param>,
     include_stack: Vec<PathBuf>,
+    /// Whether the document being read may have an object as its root (an included file, as
+    /// Mitsuba allows: `<bsdf version="3.0.0" type="diffuse">…</bsdf>` spliced in where included).
+    object_root_ok: bool,
     pub warnings: Vec<Warning>,
 }
 
@@ -131,6 +134,7 @@ impl Reader {
                 })
                 .collect(),
             include_stack: Vec::new(),
+            object_root_ok: false,
             warnings: Vec::new(),
         }
     }
@@ -265,7 +269,9 @@ impl Reader {
         })?;
         let root = doc.root_element();
         let loc = lines.at(root.range().start);
-        if root.tag_name().name() != "scene" {
+        if root.tag_name().name() != "scene"
+            && !(self.object_root_ok && root.has_attribute("version"))
+        {
             return Err(SceneError::Structure {
                 location: loc,
                 message: format!(
@@ -277,7 +283,7 @@ impl Reader {
         self.convert(root, &lines, resolver, 0)
     }
 
-    /// Replaces each `$name` in `value` by its definition.
+    /// Replaces each `$name` in `value` by its definition (`\$name` stays a literal `$name`).
     fn substitute(&mut self, value: &str, loc: &Location) -> Result<String, SceneError> {
         if !value.contains('$') {
             return Ok(value.to_string());
@@ -296,6 +302,14 @@ impl Reader {
                 continue;
             }
             let name = &after[..len];
+            // `\$name` is a literal `$name`, as in Mitsuba (the backslash is dropped).
+            if out.ends_with('\\') {
+                out.pop();
+                out.push('$');
+                out.push_str(name);
+                rest = &after[len..];
+                continue;
+            }
             match self.params.iter_mut().find(|p| p.name == name) {
                 Some(p) => {
                     p.used = true;
@@ -412,8 +426,23 @@ impl Reader {
                     c.check_attrs(&["filename", "name"])?;
                     let f = c.required("filename")?;
                     let path = resolver.resolve(&f.value);
-                    let (included, _) = self.read_file(&path, Some(&f.loc), resolver)?;
-                    elem.children.extend(included.children);
+                    let outer = std::mem::replace(&mut self.object_root_ok, true);
+                    let read = self.read_file(&path, Some(&f.loc), resolver);
+                    self.object_root_ok = outer;
+                    let (mut included, _) = read?;
+                    if included.tag == "scene" {
+                        elem.children.extend(included.children);
+                    } else {
+                        // An included object: the element itself goes here (its `version` is the
+                        // file's, not a parameter); the include's `name` names it, as in Mitsuba.
+                        included.attrs.retain(|a| a.name != "version");
+                        if let Some(n) = c.attr("name")
+                            && included.attr("name").is_none()
+                        {
+                            included.attrs.push(n.clone());
+                        }
+                        elem.children.push(included);
+                    }
                 }
                 "path" => {
                     let c = self.convert(child, lines, resolver, depth + 1)?;

@@ -408,3 +408,38 @@ fn one_warning_per_cause() {
     assert_eq!(sw.len(), 1, "{w:?}");
     assert!(sw[0].message.contains("50 times"), "{}", sw[0]);
 }
+
+#[test]
+fn alias_object_includes_and_escaped_dollars_as_in_mitsuba() {
+    // <alias id="a" as="b"/>: b names the object a declared before it.
+    let (s, _) = load(
+        r#"<bsdf type="diffuse" id="grey"><rgb name="reflectance" value="0.25"/></bsdf>
+           <alias id="grey" as="floor"/>
+           <shape type="sphere"><ref id="floor"/></shape>"#,
+    );
+    assert_eq!(diffuse_reflectance(&s), snell_render::Color::splat(0.25));
+    let e = err(r#"<alias id="nothing" as="x"/>"#);
+    assert!(e.to_string().contains("declared before the alias"), "{e}");
+    let e =
+        err(r#"<bsdf type="diffuse" id="a"/><bsdf type="diffuse" id="b"/><alias id="a" as="b"/>"#);
+    assert!(e.to_string().contains("already exists"), "{e}");
+    // An included file whose root is an object (with a version) is that object, where included.
+    let d = tmpdir("object-include");
+    write(
+        &d.join("mat.xml"),
+        r#"<bsdf version="3.0.0" type="diffuse"><rgb name="reflectance" value="0.125"/></bsdf>"#,
+    );
+    write(
+        &d.join("main.xml"),
+        &scene(r#"<shape type="sphere"><include filename="mat.xml"/></shape>"#),
+    );
+    let (s, _) = load_file(d.join("main.xml"), &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(diffuse_reflectance(&s), snell_render::Color::splat(0.125));
+    // The main file must still be a scene.
+    let e = load_file(d.join("mat.xml"), &[]).err().unwrap();
+    assert!(e.to_string().contains("the root element is <bsdf>"), "{e}");
+    // `\$name` is a literal `$name`.
+    let xml = scene(r#"<shape type="obj"><string name="filename" value="\$x.obj"/></shape>"#);
+    let e = load_str(&xml, "t.xml", &d, &[]).err().unwrap();
+    assert!(e.to_string().contains("$x.obj"), "{e}");
+}
