@@ -1182,3 +1182,39 @@ pub(crate) fn smooth_normals(positions: &[Vec3], indices: &[[u32; 3]]) -> Vec<Ve
     }
     normals
 }
+
+#[cfg(test)]
+mod tests {
+    use super::smooth_normals;
+    use glam::Vec3;
+
+    #[test]
+    fn smooth_normals_weigh_faces_by_their_angle_at_the_vertex() {
+        // Triangle A in z = 0 (normal +z), triangle B in y = 0 (normal +y), sharing the edge from
+        // the origin to (1, 0, 0). At (1, 0, 0) A's angle is 45° and B's atan(2) ≈ 63.43°.
+        let p = vec![
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::Y,
+            Vec3::new(0.0, 0.0, 2.0),
+            Vec3::new(5.0, 5.0, 5.0), // on no triangle
+        ];
+        let tris = vec![[0, 1, 2], [0, 3, 1], [0, 0, 1]]; // the last one has zero area
+        let n = smooth_normals(&p, &tris);
+        let (a, b) = (45f32.to_radians(), 2f32.atan());
+        let want = (Vec3::Z * a + Vec3::Y * b).normalize();
+        assert!((n[1] - want).length() < 1e-5, "{} vs {want}", n[1]);
+        // At the origin both angles are 90°.
+        assert!(
+            (n[0] - (Vec3::Y + Vec3::Z).normalize()).length() < 1e-5,
+            "{}",
+            n[0]
+        );
+        assert_eq!(n[2], Vec3::Z);
+        assert_eq!(
+            n[4],
+            Vec3::X,
+            "Mitsuba's value for a vertex no triangle touches"
+        );
+    }
+}
