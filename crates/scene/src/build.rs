@@ -1,7 +1,10 @@
 //! From the element tree to a [`Scene`]: one function per plugin kind.
 
 use crate::error::{Location, SceneError, Warning, suggest};
-use crate::params::{Params, bad, color_of};
+use crate::params::{Params, bad, plugin_type};
+use crate::plugins::Plugin;
+use crate::resolve::Resolver;
+use crate::spectrum::Role;
 use crate::xml::Elem;
 use glam::{Affine2, Affine3A, Vec2, Vec3};
 use snell_optics::FresnelModel;
@@ -22,141 +25,87 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-/// Plugins snell supports, per element kind.
-const SHAPES: &[&str] = &["sphere", "rectangle", "disk", "cube", "obj", "ply"];
-const BSDFS: &[&str] = &BsdfPlugin::NAMES;
+/// An enum of the plugins of one kind that the loader builds, parsed from the `type` name, so that
+/// every match over them is exhaustive: a plugin added to the table and not here is an internal error
+/// caught by the tests, and one added here is a compile error wherever it must be built.
+macro_rules! plugin_enum {
+    ($(#[$doc:meta])* $name:ident { $($variant:ident = $text:literal),+ $(,)? }) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub(crate) enum $name {
+            $($variant),+
+        }
 
-/// The BSDF plugins snell supports; matched exhaustively, so a new one must be handled everywhere.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum BsdfPlugin {
-    Diffuse,
-    Dielectric,
-    ThinDielectric,
-    Conductor,
-    TwoSided,
+        impl $name {
+            /// Every plugin, with its Mitsuba name.
+            pub(crate) const ALL: &'static [($name, &'static str)] = &[$(($name::$variant, $text)),+];
+
+            /// The plugin called `name`.
+            pub(crate) fn from_name(name: &str) -> Option<$name> {
+                Self::ALL.iter().find(|(_, n)| *n == name).map(|(p, _)| *p)
+            }
+        }
+    };
 }
 
-impl BsdfPlugin {
-    const ALL: [BsdfPlugin; 5] = [
-        BsdfPlugin::Diffuse,
-        BsdfPlugin::Dielectric,
-        BsdfPlugin::ThinDielectric,
-        BsdfPlugin::Conductor,
-        BsdfPlugin::TwoSided,
-    ];
-    const NAMES: [&'static str; 5] = [
-        "diffuse",
-        "dielectric",
-        "thindielectric",
-        "conductor",
-        "twosided",
-    ];
+plugin_enum!(
+    /// The BSDF plugins the loader builds.
+    BsdfPlugin {
+        Diffuse = "diffuse",
+        Dielectric = "dielectric",
+        ThinDielectric = "thindielectric",
+        Conductor = "conductor",
+        TwoSided = "twosided",
+    }
+);
 
-    fn from_name(name: &str) -> Option<BsdfPlugin> {
-        Self::NAMES
-            .iter()
-            .position(|n| *n == name)
-            .map(|i| Self::ALL[i])
+plugin_enum!(
+    /// The shape plugins the loader builds.
+    ShapePlugin {
+        Sphere = "sphere",
+        Rectangle = "rectangle",
+        Disk = "disk",
+        Cube = "cube",
+        Obj = "obj",
+        Ply = "ply",
+        Serialized = "serialized",
+    }
+);
+
+/// The mesh-file shape plugins.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum MeshFormat {
+    Obj,
+    Ply,
+    Serialized,
+}
+
+impl MeshFormat {
+    fn name(self) -> &'static str {
+        match self {
+            MeshFormat::Obj => "obj",
+            MeshFormat::Ply => "ply",
+            MeshFormat::Serialized => "serialized",
+        }
     }
 }
-const EMITTERS: &[&str] = &["area", "constant", "point", "directional", "envmap"];
-const SENSORS: &[&str] = &["perspective", "thinlens"];
-const FILMS: &[&str] = &["hdrfilm"];
-const RFILTERS: &[&str] = &["box", "tent", "gaussian"];
-const SAMPLERS: &[&str] = &["independent", "stratified", "multijitter"];
-const INTEGRATORS: &[&str] = &["path", "direct", "whitted"];
-const TEXTURES: &[&str] = &["checkerboard", "bitmap"];
 
-/// Mitsuba 3 plugins that snell knows of but does not support yet, per element kind.
-const NOT_YET: &[(&str, &[&str])] = &[
-    (
-        "shape",
-        &[
-            "cylinder",
-            "serialized",
-            "shapegroup",
-            "instance",
-            "bsplinecurve",
-            "linearcurve",
-            "sdfgrid",
-            "ellipsoids",
-            "ellipsoidsmesh",
-            "mesh",
-        ],
-    ),
-    (
-        "bsdf",
-        &[
-            "roughdielectric",
-            "roughconductor",
-            "plastic",
-            "roughplastic",
-            "bumpmap",
-            "normalmap",
-            "blendbsdf",
-            "mask",
-            "null",
-            "principled",
-            "principledthin",
-            "hair",
-            "measured",
-            "pplastic",
-            "polarizer",
-            "retarder",
-            "circular",
-        ],
-    ),
-    (
-        "emitter",
-        &[
-            "spot",
-            "projector",
-            "sunsky",
-            "sky",
-            "sun",
-            "distant",
-            "mesh",
-        ],
-    ),
-    (
-        "sensor",
-        &[
-            "orthographic",
-            "radiancemeter",
-            "irradiancemeter",
-            "distant",
-            "batch",
-            "fluxmeter",
-        ],
-    ),
-    ("film", &["specfilm"]),
-    (
-        "rfilter",
-        &["mitchell", "catmullrom", "lanczos", "gaussian_separable"],
-    ),
-    ("sampler", &["orthogonal", "ldsampler", "low_discrepancy"]),
-    (
-        "integrator",
-        &[
-            "volpath",
-            "volpathmis",
-            "ptracer",
-            "prb",
-            "prb_basic",
-            "prbvolpath",
-            "direct_projective",
-            "prb_projective",
-            "aov",
-            "stokes",
-            "moment",
-            "depth",
-        ],
-    ),
-    (
-        "texture",
-        &["mesh_attribute", "volume", "position", "bitmap_spectral"],
-    ),
-];
+plugin_enum!(
+    /// The emitter plugins the loader builds.
+    EmitterPlugin {
+        Area = "area",
+        Constant = "constant",
+        Point = "point",
+        Directional = "directional",
+        EnvMap = "envmap",
+    }
+);
+
+/// The typed plugin of element `e` whose `type` is `ty`, or an internal error if the table lists a
+/// plugin the loader has no builder for (the tests check this never happens).
+fn typed<P>(e: &Elem, ty: &str, parse: fn(&str) -> Option<P>) -> Result<P, SceneError> {
+    parse(ty).ok_or_else(|| internal(e, ty))
+}
 
 /// What the loader produced.
 pub(crate) struct Built {
@@ -164,7 +113,9 @@ pub(crate) struct Built {
 }
 
 pub(crate) struct Builder<'a> {
-    pub ids: HashMap<String, &'a Elem>,
+    pub ids: &'a HashMap<String, &'a Elem>,
+    /// The main file's folder list: plugins' files resolve with it, as in Mitsuba.
+    resolver: Resolver,
     pub warnings: Vec<Warning>,
     b: SceneBuilder,
     /// Bsdf id per element (by address), so a referenced bsdf is added once.
@@ -182,39 +133,6 @@ fn render_err(loc: &Location) -> impl Fn(snell_render::RenderError) -> SceneErro
         location: loc.clone(),
         source,
     }
-}
-
-/// The `type` attribute of a plugin element, checked against the supported list.
-fn plugin_type<'e>(e: &'e Elem, supported: &[&str]) -> Result<&'e str, SceneError> {
-    e.check_attrs(&["type", "id", "name"])?;
-    let t = e.required("type")?;
-    let ty = t.value.as_str();
-    if supported.contains(&ty) {
-        return Ok(ty);
-    }
-    let later = NOT_YET
-        .iter()
-        .find(|(k, _)| *k == e.tag)
-        .map(|(_, l)| *l)
-        .unwrap_or(&[]);
-    if later.contains(&ty) {
-        return Err(SceneError::Unsupported {
-            location: t.loc.clone(),
-            what: format!("{} type '{ty}' (a Mitsuba 3 plugin)", e.tag),
-            hint: Some(format!(
-                "supported {} types: {}",
-                e.tag,
-                supported.join(", ")
-            )),
-        });
-    }
-    Err(SceneError::Unknown {
-        location: t.loc.clone(),
-        what: format!("{} type", e.tag),
-        found: ty.to_string(),
-        suggestions: suggest(ty, supported.iter().chain(later).copied()),
-        accepted: supported.iter().map(|s| s.to_string()).collect(),
-    })
 }
 
 fn unsupported(loc: &Location, what: impl Into<String>, hint: Option<&str>) -> SceneError {
@@ -290,14 +208,11 @@ fn to_uv(p: &Params) -> Result<Affine2, SceneError> {
     ))
 }
 
-fn resolve(dir: &Path, name: &str) -> PathBuf {
-    dir.join(name)
-}
-
 impl<'a> Builder<'a> {
-    pub fn new(name: String, ids: HashMap<String, &'a Elem>) -> Self {
+    pub fn new(name: String, ids: &'a HashMap<String, &'a Elem>, resolver: Resolver) -> Self {
         Builder {
             ids,
+            resolver,
             warnings: Vec::new(),
             b: SceneBuilder::new(name),
             material_cache: HashMap::new(),
@@ -315,8 +230,8 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn params(&self, e: &'a Elem) -> Result<Params<'a>, SceneError> {
-        Params::new(e, &self.ids)
+    fn params(&self, e: &'a Elem, spec: &'static Plugin) -> Result<Params<'a>, SceneError> {
+        Params::new(e, spec, self.ids)
     }
 
     /// Builds everything under `<scene>`.
@@ -346,10 +261,21 @@ impl<'a> Builder<'a> {
         }
         for c in &root.children {
             match c.tag.as_str() {
+                // Another name for an object (handled with the ids).
+                "alias" => {}
                 "shape" => self.shape(c)?,
+                // An area emitter declared with an id is used through <ref> inside shapes.
+                "emitter"
+                    if c.attr("type").is_some_and(|t| t.value == "area")
+                        && c.attr("id").is_some() =>
+                {
+                    self.area(c)?;
+                }
                 "emitter" => self.top_emitter(c)?,
                 "sensor" => {
                     if self.camera_seen {
+                        // Mitsuba builds every sensor: its type must still be one snell loads.
+                        plugin_type(c)?;
                         self.warnings.push(Warning {
                             location: c.loc.clone(),
                             message: "a second <sensor> is ignored: snell renders the first".into(),
@@ -369,7 +295,7 @@ impl<'a> Builder<'a> {
                     self.integrator(c)?;
                     self.integrator_seen = true;
                 }
-                "bsdf" | "texture" => {
+                "bsdf" | "texture" | "spectrum" => {
                     // Declarations referenced by id; check them now so errors point here.
                     if c.attr("id").is_none() {
                         self.warnings.push(Warning {
@@ -380,13 +306,32 @@ impl<'a> Builder<'a> {
                             ),
                         });
                     }
-                    if c.tag == "bsdf" {
-                        self.material(c)?;
-                    } else {
-                        self.texture(&self.params(c)?, c)?;
+                    match c.tag.as_str() {
+                        "bsdf" => {
+                            self.material(c)?;
+                        }
+                        "texture" => {
+                            self.texture(c)?;
+                        }
+                        "spectrum" => {
+                            crate::params::check_spectrum(c, self.ids)?;
+                        }
+                        other => return Err(internal(c, other)),
                     }
                 }
-                "medium" | "phase" | "volume" => {
+                "medium" | "phase" | "volume" | "film" | "rfilter" | "sampler" => {
+                    // Named by the table (e.g. 'homogeneous' is not supported yet).
+                    let spec = plugin_type(c)?;
+                    if matches!(c.tag.as_str(), "film" | "rfilter" | "sampler") {
+                        self.warnings.push(Warning {
+                            location: c.loc.clone(),
+                            message: format!(
+                                "a <{}> '{}' outside a <sensor> is never used",
+                                c.tag, spec.name
+                            ),
+                        });
+                        continue;
+                    }
                     return Err(unsupported(
                         &c.loc,
                         format!("<{}> (participating media)", c.tag),
@@ -403,8 +348,11 @@ impl<'a> Builder<'a> {
                         "integrator",
                         "bsdf",
                         "texture",
+                        "spectrum",
                         "default",
                         "include",
+                        "path",
+                        "alias",
                     ];
                     return Err(SceneError::Unknown {
                         location: c.loc.clone(),
@@ -434,8 +382,9 @@ impl<'a> Builder<'a> {
     // ----- sensor, film, sampler, filter, integrator -------------------------------------------
 
     fn sensor(&mut self, e: &'a Elem) -> Result<(), SceneError> {
-        let ty = plugin_type(e, SENSORS)?;
-        let p = self.params(e)?;
+        let spec = plugin_type(e)?;
+        let ty = spec.name;
+        let p = self.params(e, spec)?;
         let to_world = p.transform("to_world")?;
         let aspect_axis = {
             let (s, loc) = p.string("fov_axis", "x")?;
@@ -477,9 +426,31 @@ impl<'a> Builder<'a> {
                 )
             }
         };
+        // Mitsuba reads fov_axis only along with fov (and rejects it, unreferenced, otherwise).
+        if p.has("fov_axis") && !p.has("fov") {
+            return Err(SceneError::Structure {
+                location: p.loc_of("fov_axis"),
+                message: "'fov_axis' without 'fov': Mitsuba only reads it with 'fov' (the \
+                          focal_length field of view is diagonal)"
+                    .into(),
+            });
+        }
         let near = p.float_checked("near_clip", 1e-2, |v| v > 0.0, "a distance > 0")?;
         let far = p.float_checked("far_clip", 1e4, |v| v > 0.0, "a distance > 0")?;
-        for k in ["principal_point_offset_x", "principal_point_offset_y"] {
+        if near >= far {
+            return Err(bad(
+                &p.loc_of("near_clip"),
+                "near_clip",
+                format!("{near} (far_clip {far})"),
+                "a near_clip smaller than far_clip, as Mitsuba requires",
+            ));
+        }
+        let offsets: &[&str] = match ty {
+            "perspective" => &["principal_point_offset_x", "principal_point_offset_y"],
+            "thinlens" => &[],
+            other => return Err(internal(e, other)),
+        };
+        for &k in offsets {
             let v = match k {
                 "principal_point_offset_x" => p.float("principal_point_offset_x", 0.0)?,
                 _ => p.float("principal_point_offset_y", 0.0)?,
@@ -488,16 +459,18 @@ impl<'a> Builder<'a> {
                 return Err(unsupported(&p.loc_of(k), format!("a non-zero {k}"), None));
             }
         }
-        let (aperture, focus) = if ty == "thinlens" {
-            let a = p
-                .float_opt("aperture_radius")?
-                .ok_or_else(|| missing(&p, "aperture_radius"))?;
-            let f = p
-                .float_opt("focus_distance")?
-                .ok_or_else(|| missing(&p, "focus_distance"))?;
-            (Some((a, p.loc_of("aperture_radius"))), Some(f))
-        } else {
-            (None, None)
+        // Every projective sensor of Mitsuba reads focus_distance (default: far_clip); only the
+        // thin lens uses it.
+        let (aperture, focus) = match ty {
+            "thinlens" => {
+                let a = p
+                    .float_opt("aperture_radius")?
+                    .ok_or_else(|| missing(&p, "aperture_radius"))?;
+                let f = p.float_checked("focus_distance", far, |v| v > 0.0, "a distance > 0")?;
+                (Some((a, p.loc_of("aperture_radius"))), Some(f))
+            }
+            "perspective" => (None, None),
+            other => return Err(internal(e, other)),
         };
         // Film and sampler.
         let films = p.objects("film");
@@ -517,15 +490,7 @@ impl<'a> Builder<'a> {
         if let Some(s) = samplers.first() {
             self.sampler(s.elem)?;
         }
-        p.finish(
-            &[
-                ("shutter_open", "snell renders static scenes"),
-                ("shutter_close", "snell renders static scenes"),
-                ("shutter_open_time", "snell renders static scenes"),
-                ("srf", "snell renders in RGB"),
-            ],
-            &mut self.warnings,
-        )?;
+        p.finish(&mut self.warnings)?;
         let mut cam = Camera::perspective(to_world, fov, axis, width, height)
             .map_err(render_err(&e.loc))?
             .with_clip(near, far)
@@ -538,25 +503,11 @@ impl<'a> Builder<'a> {
     }
 
     fn film(&mut self, e: &'a Elem) -> Result<(u32, u32), SceneError> {
-        plugin_type(e, FILMS)?;
-        let p = self.params(e)?;
+        let spec = plugin_type(e)?;
+        let p = self.params(e, spec)?;
         let side = |name: &'static str, d: i64| p.int(name, d, 1..=i64::from(MAX_RESOLUTION));
         let w = side("width", 768)? as u32;
         let h = side("height", 576)? as u32;
-        for k in [
-            "crop_offset_x",
-            "crop_offset_y",
-            "crop_width",
-            "crop_height",
-        ] {
-            if p.has(k) {
-                return Err(unsupported(
-                    &p.loc_of(k),
-                    format!("the film's '{k}'"),
-                    Some("render a window with `snell render --crop x0,y0,x1,y1`"),
-                ));
-            }
-        }
         let filters = p.objects("rfilter");
         if let Some(f) = filters.get(1) {
             return Err(SceneError::Structure {
@@ -567,34 +518,14 @@ impl<'a> Builder<'a> {
         if let Some(f) = filters.first() {
             self.settings.filter = self.rfilter(f.elem)?;
         }
-        p.finish(
-            &[
-                (
-                    "file_format",
-                    "the output format follows the -o file's extension",
-                ),
-                ("pixel_format", "snell writes RGB"),
-                ("component_format", "snell writes 32-bit float EXR"),
-                (
-                    "sample_border",
-                    "snell's filter importance sampling needs no border",
-                ),
-                ("compensate", "snell accumulates exactly (fixed point)"),
-                ("banner", "snell draws no banner"),
-                (
-                    "high_quality_edges",
-                    "snell's filter importance sampling needs no border",
-                ),
-            ],
-            &mut self.warnings,
-        )?;
+        p.finish(&mut self.warnings)?;
         Ok((w, h))
     }
 
     fn rfilter(&mut self, e: &'a Elem) -> Result<Filter, SceneError> {
-        let ty = plugin_type(e, RFILTERS)?;
-        let p = self.params(e)?;
-        let f = match ty {
+        let spec = plugin_type(e)?;
+        let p = self.params(e, spec)?;
+        let f = match spec.name {
             "box" => Filter::BOX,
             "tent" => Filter::Tent {
                 radius: p.float_checked(
@@ -604,21 +535,23 @@ impl<'a> Builder<'a> {
                     "a radius in (0, 16] pixels",
                 )?,
             },
-            _ => Filter::gaussian(p.float_checked(
+            "gaussian" => Filter::gaussian(p.float_checked(
                 "stddev",
                 0.5,
                 |s| s > 0.0 && s <= 4.0,
                 "a standard deviation in (0, 4] pixels",
             )?),
+            other => return Err(internal(e, other)),
         };
         f.validate().map_err(render_err(&e.loc))?;
-        p.finish(&[], &mut self.warnings)?;
+        p.finish(&mut self.warnings)?;
         Ok(f)
     }
 
     fn sampler(&mut self, e: &'a Elem) -> Result<(), SceneError> {
-        let ty = plugin_type(e, SAMPLERS)?;
-        let p = self.params(e)?;
+        let spec = plugin_type(e)?;
+        let ty = spec.name;
+        let p = self.params(e, spec)?;
         self.settings.spp = p.int("sample_count", 4, 1..=i64::from(MAX_SPP))? as u32;
         self.settings.seed = p.int("seed", 0, 0..=i64::MAX)? as u64;
         if ty != "independent" {
@@ -630,16 +563,20 @@ impl<'a> Builder<'a> {
                 ),
             });
         }
-        p.finish(
-            &[("jitter", "snell draws independent samples")],
-            &mut self.warnings,
-        )?;
+        p.finish(&mut self.warnings)?;
         Ok(())
     }
 
     fn integrator(&mut self, e: &'a Elem) -> Result<(), SceneError> {
-        let ty = plugin_type(e, INTEGRATORS)?;
-        let p = self.params(e)?;
+        let integrator = self.integrator_of(e, 0)?;
+        self.b.integrator(integrator);
+        Ok(())
+    }
+
+    /// The integrator an `<integrator>` element stands for; `moment` is its nested integrator.
+    fn integrator_of(&mut self, e: &'a Elem, nesting: usize) -> Result<Integrator, SceneError> {
+        let spec = plugin_type(e)?;
+        let p = self.params(e, spec)?;
         let depth = |d: i64| -> Result<i64, SceneError> {
             let v = p.int("max_depth", d, -1..=1_000_000)?;
             if v == 0 {
@@ -652,41 +589,58 @@ impl<'a> Builder<'a> {
             }
             Ok(v)
         };
-        let integrator = match ty {
+        let integrator = match spec.name {
             "path" => Integrator::Path {
                 max_depth: depth(-1)? as i32,
                 rr_depth: p.int("rr_depth", 5, 1..=1_000_000)? as u32,
                 hide_emitters: p.bool("hide_emitters", false)?,
             },
-            "direct" => {
-                for k in ["emitter_samples", "bsdf_samples", "shading_samples"] {
-                    if p.has(k) {
-                        self.warnings.push(Warning {
-                            location: p.loc_of(k),
-                            message: format!(
-                                "integrator 'direct': '{k}' is ignored: snell takes one light and \
-                                 one BSDF sample per pixel sample (the same expected image)"
-                            ),
-                        });
-                    }
+            // Direct illumination = paths of two vertices, never ended by roulette. Its sample
+            // counts are accepted with a warning (the table): the expected image is the same.
+            "direct" => Integrator::Path {
+                max_depth: 2,
+                rr_depth: u32::MAX,
+                hide_emitters: p.bool("hide_emitters", false)?,
+            },
+            "whitted" => Integrator::whitted().with_max_depth(depth(16)? as i32),
+            // Mitsuba's moment integrator writes, for each nested integrator, its image and the
+            // images' second moments as extra channels. snell renders the (first) nested
+            // integrator's image and does not write the moment channels.
+            "moment" => {
+                if nesting > 8 {
+                    return Err(SceneError::Structure {
+                        location: e.loc.clone(),
+                        message: "integrators nested deeper than 8 levels".into(),
+                    });
                 }
-                let _ = (
-                    p.raw("emitter_samples"),
-                    p.raw("bsdf_samples"),
-                    p.raw("shading_samples"),
-                );
-                // Direct illumination = paths of two vertices, never ended by roulette.
-                Integrator::Path {
-                    max_depth: 2,
-                    rr_depth: u32::MAX,
-                    hide_emitters: p.bool("hide_emitters", false)?,
+                let inner = p.objects("integrator");
+                let Some(first) = inner.first() else {
+                    return Err(SceneError::Structure {
+                        location: e.loc.clone(),
+                        message: "integrator 'moment' needs a nested <integrator>".into(),
+                    });
+                };
+                self.warnings.push(Warning {
+                    location: e.loc.clone(),
+                    message:
+                        "integrator 'moment': snell renders its nested integrator; the moment \
+                              channels (mean and second moment) are not written"
+                            .into(),
+                });
+                if let Some(second) = inner.get(1) {
+                    self.warnings.push(Warning {
+                        location: second.loc.clone(),
+                        message: "integrator 'moment' with several nested integrators: snell \
+                                  renders the first one only"
+                            .into(),
+                    });
                 }
+                self.integrator_of(first.elem, nesting + 1)?
             }
-            _ => Integrator::whitted().with_max_depth(depth(16)? as i32),
+            other => return Err(internal(e, other)),
         };
-        p.finish(&[], &mut self.warnings)?;
-        self.b.integrator(integrator);
-        Ok(())
+        p.finish(&mut self.warnings)?;
+        Ok(integrator)
     }
 
     // ----- materials and textures ----------------------------------------------------------------
@@ -728,12 +682,10 @@ impl<'a> Builder<'a> {
     }
 
     fn bsdf(&mut self, e: &'a Elem) -> Result<Bsdf, SceneError> {
-        let ty = plugin_type(e, BSDFS)?;
-        let kind = BsdfPlugin::from_name(ty).ok_or_else(|| SceneError::Structure {
-            location: e.loc.clone(),
-            message: format!("bsdf type '{ty}' has no builder (a snell bug)"),
-        })?;
-        let p = self.params(e)?;
+        let spec = plugin_type(e)?;
+        let ty = spec.name;
+        let kind = typed(e, ty, BsdfPlugin::from_name)?;
+        let p = self.params(e, spec)?;
         let m = match kind {
             BsdfPlugin::Diffuse => Bsdf::Diffuse(Diffuse {
                 reflectance: self.texture_param(&p, "reflectance", Color::splat(0.5))?,
@@ -743,8 +695,16 @@ impl<'a> Builder<'a> {
                     int_ior: ior(&p, "int_ior", "bk7")?,
                     ext_ior: ior(&p, "ext_ior", "air")?,
                     fresnel: fresnel(&p)?,
-                    specular_reflectance: p.color("specular_reflectance", Color::ONE)?,
-                    specular_transmittance: p.color("specular_transmittance", Color::ONE)?,
+                    specular_reflectance: p.color(
+                        "specular_reflectance",
+                        Color::ONE,
+                        Role::Reflectance,
+                    )?,
+                    specular_transmittance: p.color(
+                        "specular_transmittance",
+                        Color::ONE,
+                        Role::Reflectance,
+                    )?,
                 };
                 Bsdf::Dielectric(d)
             }
@@ -756,8 +716,10 @@ impl<'a> Builder<'a> {
                 };
                 for k in ["specular_reflectance", "specular_transmittance"] {
                     let c = match k {
-                        "specular_reflectance" => p.color("specular_reflectance", Color::ONE)?,
-                        _ => p.color("specular_transmittance", Color::ONE)?,
+                        "specular_reflectance" => {
+                            p.color("specular_reflectance", Color::ONE, Role::Reflectance)?
+                        }
+                        _ => p.color("specular_transmittance", Color::ONE, Role::Reflectance)?,
                     };
                     if c != Color::ONE {
                         return Err(unsupported(
@@ -770,9 +732,9 @@ impl<'a> Builder<'a> {
                 Bsdf::ThinDielectric(d)
             }
             BsdfPlugin::Conductor => {
-                let tint = p.color("specular_reflectance", Color::ONE)?;
-                let eta = p.color_opt("eta")?;
-                let k = p.color_opt("k")?;
+                let tint = p.color("specular_reflectance", Color::ONE, Role::Reflectance)?;
+                let eta = p.color_opt("eta", Role::Unbounded)?;
+                let k = p.color_opt("k", Role::Unbounded)?;
                 let material = p.string_opt("material")?;
                 let index = match (eta, k, material) {
                     (Some(_), _, Some((_, loc))) | (_, Some(_), Some((_, loc))) => {
@@ -846,7 +808,7 @@ impl<'a> Builder<'a> {
                 }
             }
         };
-        p.finish(&[], &mut self.warnings)?;
+        p.finish(&mut self.warnings)?;
         Ok(m)
     }
 
@@ -858,6 +820,11 @@ impl<'a> Builder<'a> {
         default: Color,
     ) -> Result<Texture, SceneError> {
         if let Some(o) = p.named_object(name) {
+            if o.elem.tag == "spectrum" {
+                return Ok(Texture::Constant(
+                    p.color_opt(name, Role::Reflectance)?.unwrap_or(default),
+                ));
+            }
             if o.elem.tag != "texture" {
                 return Err(bad(
                     &o.loc,
@@ -872,27 +839,27 @@ impl<'a> Builder<'a> {
                     message: format!("'{name}' is given twice (a value and a texture)"),
                 });
             }
-            let tp = self.params(o.elem)?;
-            return self.texture(&tp, o.elem);
+            return self.texture(o.elem);
         }
-        match p.raw(name) {
-            None => Ok(Texture::Constant(default)),
-            Some(e) => Ok(Texture::Constant(color_of(
-                e,
-                &format!("parameter '{name}' of {}", p.plugin),
-            )?)),
-        }
+        Ok(Texture::Constant(
+            p.color_opt(name, Role::Reflectance)?.unwrap_or(default),
+        ))
     }
 
-    fn texture(&mut self, p: &Params<'a>, e: &'a Elem) -> Result<Texture, SceneError> {
-        let ty = plugin_type(e, TEXTURES)?;
-        let t = match ty {
+    fn texture(&mut self, e: &'a Elem) -> Result<Texture, SceneError> {
+        let spec = plugin_type(e)?;
+        if spec.kind != crate::plugins::Kind::Texture {
+            return Err(internal(e, spec.name));
+        }
+        let params = self.params(e, spec)?;
+        let p = &params;
+        let t = match spec.name {
             "checkerboard" => Texture::Checkerboard {
-                color0: p.color("color0", Color::splat(0.4))?,
-                color1: p.color("color1", Color::splat(0.2))?,
+                color0: p.color("color0", Color::splat(0.4), Role::Reflectance)?,
+                color1: p.color("color1", Color::splat(0.2), Role::Reflectance)?,
                 to_uv: to_uv(p)?,
             },
-            _ => {
+            "bitmap" => {
                 let (file, loc) = p
                     .string_opt("filename")?
                     .ok_or_else(|| missing(p, "filename"))?;
@@ -913,29 +880,26 @@ impl<'a> Builder<'a> {
                         message: format!("bitmap wrap_mode '{w}': snell repeats the image"),
                     });
                 }
-                let image = self.image(&e.dir, &file, raw, &loc, "texture")?;
+                let image = self.image(&file, raw, &loc, "texture")?;
                 Texture::Bitmap {
                     image,
                     to_uv: to_uv(p)?,
                 }
             }
+            other => return Err(internal(e, other)),
         };
-        p.finish(
-            &[("format", "snell stores textures as float RGB")],
-            &mut self.warnings,
-        )?;
+        p.finish(&mut self.warnings)?;
         Ok(t)
     }
 
     fn image(
         &mut self,
-        dir: &Path,
         file: &str,
         raw: bool,
         loc: &Location,
         what: &str,
     ) -> Result<Arc<Image>, SceneError> {
-        let path = resolve(dir, file);
+        let path = self.resolver.resolve(file);
         if let Some(i) = self.image_cache.get(&(path.clone(), raw)) {
             return Ok(i.clone());
         }
@@ -971,13 +935,118 @@ impl<'a> Builder<'a> {
 
     // ----- shapes and emitters -------------------------------------------------------------------
 
+    /// A mesh shape (`obj`, `ply`, `serialized`) as Mitsuba builds it: without `face_normals`, a
+    /// mesh whose file has no vertex normals gets smooth ones (`smooth_normals`).
+    fn mesh(
+        &mut self,
+        p: &Params<'a>,
+        format: MeshFormat,
+        to_world: Affine3A,
+    ) -> Result<Result<Shape, snell_render::RenderError>, SceneError> {
+        let ty = format.name();
+        let (file, loc) = p
+            .string_opt("filename")?
+            .ok_or_else(|| missing(p, "filename"))?;
+        let face_normals = p.bool("face_normals", false)?;
+        // Mitsuba flips OBJ texture coordinates by default, PLY ones only when asked.
+        let flip_uv = match format {
+            MeshFormat::Obj => p.bool("flip_tex_coords", true)?,
+            MeshFormat::Ply => p.bool("flip_tex_coords", false)?,
+            MeshFormat::Serialized => false,
+        };
+        let shape_index = match format {
+            MeshFormat::Serialized => p.int("shape_index", 0, 0..=i64::from(u32::MAX))? as u32,
+            MeshFormat::Obj | MeshFormat::Ply => 0,
+        };
+        let path = self.resolver.resolve(&file);
+        let ext_ok = path
+            .extension()
+            .and_then(|x| x.to_str())
+            .is_some_and(|x| x.eq_ignore_ascii_case(ty));
+        if !ext_ok {
+            self.warnings.push(Warning {
+                location: loc.clone(),
+                message: format!("'{file}' does not end in .{ty}; reading it as {ty}"),
+            });
+        }
+        let file_err = |path: &Path, message: String| SceneError::File {
+            location: loc.clone(),
+            what: "mesh".into(),
+            path: path.to_path_buf(),
+            message,
+        };
+        if !path.is_file() {
+            return Err(file_err(&path, "no such file".into()));
+        }
+        let render_msg = |err: snell_render::RenderError| match err {
+            snell_render::RenderError::Mesh { message, .. } => message,
+            snell_render::RenderError::Io { source, .. } => source.to_string(),
+            other => other.to_string(),
+        };
+        let (mut mesh, file_face_normals) = match format {
+            MeshFormat::Obj => (
+                TriangleMesh::load_obj(&path).map_err(|e| file_err(&path, render_msg(e)))?,
+                false,
+            ),
+            MeshFormat::Ply => (
+                TriangleMesh::load_ply(&path).map_err(|e| file_err(&path, render_msg(e)))?,
+                false,
+            ),
+            MeshFormat::Serialized => {
+                let bytes = std::fs::read(&path).map_err(|e| file_err(&path, e.to_string()))?;
+                let m =
+                    crate::serialized::read(&bytes, shape_index).map_err(|m| file_err(&path, m))?;
+                let face = m.face_normals;
+                (
+                    TriangleMesh::new(m.positions, m.normals, m.uvs, m.indices)
+                        .map_err(|e| file_err(&path, render_msg(e)))?,
+                    face,
+                )
+            }
+        };
+        if flip_uv && let Some(uvs) = mesh.uvs.as_mut() {
+            for uv in uvs.iter_mut() {
+                uv.y = 1.0 - uv.y;
+            }
+        }
+        let mut to_world = to_world;
+        if face_normals || file_face_normals {
+            mesh.normals = None;
+        } else if mesh.normals.is_none() {
+            // Mitsuba computes vertex normals from the world-space triangles.
+            for q in mesh.positions.iter_mut() {
+                *q = to_world.transform_point3(*q);
+            }
+            to_world = Affine3A::IDENTITY;
+            let normals = smooth_normals(&mesh.positions, &mesh.indices);
+            mesh = TriangleMesh::new(mesh.positions, Some(normals), mesh.uvs, mesh.indices)
+                .map_err(|e| file_err(&path, render_msg(e)))?;
+        }
+        let s = match Shape::mesh(mesh, to_world) {
+            Ok(s) => s,
+            Err(e) => return Ok(Err(e)),
+        };
+        if s.degenerate_triangles() > 0 {
+            self.warnings.push(Warning {
+                location: loc.clone(),
+                message: format!(
+                    "{}: {} degenerate (zero-area) triangles skipped",
+                    file,
+                    s.degenerate_triangles()
+                ),
+            });
+        }
+        Ok(Ok(s))
+    }
+
     fn shape(&mut self, e: &'a Elem) -> Result<(), SceneError> {
-        let ty = plugin_type(e, SHAPES)?;
-        let p = self.params(e)?;
+        let spec = plugin_type(e)?;
+        let ty = spec.name;
+        let p = self.params(e, spec)?;
         let to_world = p.transform("to_world")?;
         let flip = p.bool("flip_normals", false)?;
-        let shape = match ty {
-            "sphere" => {
+        let shape = match typed(e, ty, ShapePlugin::from_name)? {
+            ShapePlugin::Sphere => {
                 let center = p.point_opt("center")?.unwrap_or(Vec3::ZERO);
                 let radius = p.float_checked("radius", 1.0, |r| r > 0.0, "a radius > 0")?;
                 let m = to_world
@@ -985,74 +1054,12 @@ impl<'a> Builder<'a> {
                     * Affine3A::from_scale(Vec3::splat(radius));
                 Shape::sphere_transformed(m)
             }
-            "rectangle" => Shape::rectangle(to_world),
-            "disk" => Shape::disk(to_world),
-            "cube" => Shape::cuboid(to_world),
-            _ => {
-                let (file, loc) = p
-                    .string_opt("filename")?
-                    .ok_or_else(|| missing(&p, "filename"))?;
-                let face_normals = p.bool("face_normals", false)?;
-                let flip_uv = if ty == "obj" {
-                    p.bool("flip_tex_coords", true)?
-                } else {
-                    false
-                };
-                let path = resolve(&e.dir, &file);
-                let ext_ok = path
-                    .extension()
-                    .and_then(|x| x.to_str())
-                    .is_some_and(|x| x.eq_ignore_ascii_case(ty));
-                if !ext_ok {
-                    self.warnings.push(Warning {
-                        location: loc.clone(),
-                        message: format!("'{file}' does not end in .{ty}; reading it as {ty}"),
-                    });
-                }
-                if !path.is_file() {
-                    return Err(SceneError::File {
-                        location: loc,
-                        what: "mesh".into(),
-                        path,
-                        message: "no such file".into(),
-                    });
-                }
-                let loaded = if ty == "obj" {
-                    TriangleMesh::load_obj(&path)
-                } else {
-                    TriangleMesh::load_ply(&path)
-                };
-                let mut mesh = loaded.map_err(|err| SceneError::File {
-                    location: loc.clone(),
-                    what: "mesh".into(),
-                    path: path.clone(),
-                    message: match err {
-                        snell_render::RenderError::Mesh { message, .. } => message,
-                        snell_render::RenderError::Io { source, .. } => source.to_string(),
-                        other => other.to_string(),
-                    },
-                })?;
-                if face_normals {
-                    mesh.normals = None;
-                }
-                if flip_uv && let Some(uvs) = mesh.uvs.as_mut() {
-                    for uv in uvs.iter_mut() {
-                        uv.y = 1.0 - uv.y;
-                    }
-                }
-                let s = Shape::mesh(mesh, to_world).map_err(render_err(&loc))?;
-                if s.degenerate_triangles() > 0 {
-                    self.warnings.push(Warning {
-                        location: loc.clone(),
-                        message: format!(
-                            "{}: {} degenerate (zero-area) triangles skipped",
-                            file,
-                            s.degenerate_triangles()
-                        ),
-                    });
-                }
-                Ok(s)
-            }
+            ShapePlugin::Rectangle => Shape::rectangle(to_world),
+            ShapePlugin::Disk => Shape::disk(to_world),
+            ShapePlugin::Cube => Shape::cuboid(to_world),
+            ShapePlugin::Obj => self.mesh(&p, MeshFormat::Obj, to_world)?,
+            ShapePlugin::Ply => self.mesh(&p, MeshFormat::Ply, to_world)?,
+            ShapePlugin::Serialized => self.mesh(&p, MeshFormat::Serialized, to_world)?,
         }
         .map_err(render_err(&e.loc))?
         .flip_normals(flip);
@@ -1099,7 +1106,7 @@ impl<'a> Builder<'a> {
                 });
             }
         };
-        p.finish(&[], &mut self.warnings)?;
+        p.finish(&mut self.warnings)?;
         match radiance {
             None => self.b.shape(shape, material),
             Some(r) => self.b.emitter(shape, material, r),
@@ -1109,7 +1116,8 @@ impl<'a> Builder<'a> {
     }
 
     fn area(&mut self, e: &'a Elem) -> Result<Color, SceneError> {
-        let ty = plugin_type(e, EMITTERS)?;
+        let spec = plugin_type(e)?;
+        let ty = spec.name;
         if ty != "area" {
             return Err(SceneError::Structure {
                 location: e.loc.clone(),
@@ -1118,28 +1126,39 @@ impl<'a> Builder<'a> {
                 ),
             });
         }
-        let p = self.params(e)?;
+        let p = self.params(e, spec)?;
+        if p.named_object("radiance")
+            .is_some_and(|o| o.elem.tag == "texture")
+        {
+            return Err(unsupported(
+                &p.loc_of("radiance"),
+                "a textured area emitter 'radiance'",
+                Some("give a constant <rgb> or <spectrum>"),
+            ));
+        }
         let r = p
-            .color_opt("radiance")?
+            .color_opt("radiance", Role::Emission)?
             .ok_or_else(|| missing(&p, "radiance"))?;
-        p.finish(&[], &mut self.warnings)?;
+        p.finish(&mut self.warnings)?;
         Ok(r)
     }
 
     fn top_emitter(&mut self, e: &'a Elem) -> Result<(), SceneError> {
-        let ty = plugin_type(e, EMITTERS)?;
-        let p = self.params(e)?;
-        let light = match ty {
-            "area" => {
+        let spec = plugin_type(e)?;
+        let p = self.params(e, spec)?;
+        let light = match typed(e, spec.name, EmitterPlugin::from_name)? {
+            EmitterPlugin::Area => {
                 return Err(SceneError::Structure {
                     location: e.loc.clone(),
-                    message: "an 'area' emitter belongs inside the <shape> that emits".into(),
+                    message: "an 'area' emitter belongs inside the <shape> that emits (or is \
+                              declared with an id and used there through <ref>)"
+                        .into(),
                 });
             }
-            "constant" => Light::Constant {
-                radiance: p.color("radiance", Color::ONE)?,
+            EmitterPlugin::Constant => Light::Constant {
+                radiance: p.color("radiance", Color::ONE, Role::Emission)?,
             },
-            "point" => {
+            EmitterPlugin::Point => {
                 let tw = p.transform("to_world")?;
                 let position = match p.point_opt("position")? {
                     Some(pos) => {
@@ -1156,10 +1175,10 @@ impl<'a> Builder<'a> {
                 };
                 Light::Point {
                     position,
-                    intensity: p.color("intensity", Color::ONE)?,
+                    intensity: p.color("intensity", Color::ONE, Role::Emission)?,
                 }
             }
-            "directional" => {
+            EmitterPlugin::Directional => {
                 let tw = p.transform("to_world")?;
                 let direction = match p.point_opt("direction")? {
                     Some(d) => d,
@@ -1175,27 +1194,20 @@ impl<'a> Builder<'a> {
                 }
                 Light::Directional {
                     direction: direction.normalize(),
-                    irradiance: p.color("irradiance", Color::ONE)?,
+                    irradiance: p.color("irradiance", Color::ONE, Role::Emission)?,
                 }
             }
-            _ => {
+            EmitterPlugin::EnvMap => {
                 let (file, loc) = p
                     .string_opt("filename")?
                     .ok_or_else(|| missing(&p, "filename"))?;
                 let scale = p.float_checked("scale", 1.0, |s| s >= 0.0, "a number ≥ 0")?;
                 let tw = p.transform("to_world")?;
-                let image = self.image(&e.dir, &file, false, &loc, "envmap")?;
+                let image = self.image(&file, false, &loc, "envmap")?;
                 Light::EnvMap(EnvMap::new(image, tw, scale).map_err(render_err(&e.loc))?)
             }
         };
-        p.finish(
-            &[
-                ("filter_type", "snell looks environment maps up per texel"),
-                ("mis_compensation", "snell samples the map by luminance"),
-                ("sampling_weight", "snell samples every light alike"),
-            ],
-            &mut self.warnings,
-        )?;
+        p.finish(&mut self.warnings)?;
         self.b.light(light).map_err(render_err(&e.loc))?;
         Ok(())
     }
@@ -1205,5 +1217,130 @@ fn missing(p: &Params, name: &str) -> SceneError {
     SceneError::Structure {
         location: p.loc().clone(),
         message: format!("{} needs the parameter '{name}'", p.plugin),
+    }
+}
+
+/// A plugin the table marks as loadable but this builder has no arm for: a bug in snell, reported as
+/// an error rather than a panic.
+fn internal(e: &Elem, name: &str) -> SceneError {
+    SceneError::Unsupported {
+        location: e.loc.clone(),
+        what: format!("{} type '{name}' here", e.tag),
+        hint: Some("snell's plugin table lists it, but this place cannot build it".into()),
+    }
+}
+
+/// Vertex normals as Mitsuba computes them for a mesh without any (`recompute_vertex_normals`): the
+/// sum over the triangles around a vertex of each unit face normal weighted by the triangle's angle
+/// at that vertex, normalised; zero-area triangles are skipped, and a vertex no triangle gives a
+/// normal gets (1, 0, 0), as in Mitsuba.
+pub(crate) fn smooth_normals(positions: &[Vec3], indices: &[[u32; 3]]) -> Vec<Vec3> {
+    fn unit_angle(a: Vec3, b: Vec3) -> f32 {
+        // Robust angle between unit vectors (no acos near ±1).
+        if a.dot(b) < 0.0 {
+            std::f32::consts::PI - 2.0 * ((a + b).length() * 0.5).min(1.0).asin()
+        } else {
+            2.0 * ((a - b).length() * 0.5).min(1.0).asin()
+        }
+    }
+    let mut normals = vec![Vec3::ZERO; positions.len()];
+    for t in indices {
+        let v = t.map(|i| positions.get(i as usize).copied().unwrap_or(Vec3::ZERO));
+        let n = (v[1] - v[0]).cross(v[2] - v[0]);
+        let len2 = n.length_squared();
+        if !(len2 > 0.0 && len2.is_finite()) {
+            continue;
+        }
+        let n = n / len2.sqrt();
+        for j in 0..3 {
+            let a = (v[(j + 1) % 3] - v[j]).normalize_or_zero();
+            let b = (v[(j + 2) % 3] - v[j]).normalize_or_zero();
+            if let Some(acc) = normals.get_mut(t[j] as usize) {
+                *acc += n * unit_angle(a, b);
+            }
+        }
+    }
+    for n in &mut normals {
+        let len = n.length();
+        *n = if len > 0.0 && len.is_finite() {
+            *n / len
+        } else {
+            Vec3::X
+        };
+    }
+    normals
+}
+
+#[cfg(test)]
+mod tests {
+    use super::smooth_normals;
+    use glam::Vec3;
+
+    #[test]
+    fn smooth_normals_weigh_faces_by_their_angle_at_the_vertex() {
+        // Triangle A in z = 0 (normal +z), triangle B in y = 0 (normal +y), sharing the edge from
+        // the origin to (1, 0, 0). At (1, 0, 0) A's angle is 45° and B's atan(2) ≈ 63.43°.
+        let p = vec![
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::Y,
+            Vec3::new(0.0, 0.0, 2.0),
+            Vec3::new(5.0, 5.0, 5.0), // on no triangle
+        ];
+        let tris = vec![[0, 1, 2], [0, 3, 1], [0, 0, 1]]; // the last one has zero area
+        let n = smooth_normals(&p, &tris);
+        let (a, b) = (45f32.to_radians(), 2f32.atan());
+        let want = (Vec3::Z * a + Vec3::Y * b).normalize();
+        assert!((n[1] - want).length() < 1e-5, "{} vs {want}", n[1]);
+        // At the origin both angles are 90°.
+        assert!(
+            (n[0] - (Vec3::Y + Vec3::Z).normalize()).length() < 1e-5,
+            "{}",
+            n[0]
+        );
+        assert_eq!(n[2], Vec3::Z);
+        assert_eq!(
+            n[4],
+            Vec3::X,
+            "Mitsuba's value for a vertex no triangle touches"
+        );
+    }
+}
+
+#[cfg(test)]
+mod plugin_enum_tests {
+    use super::*;
+    use crate::plugins::{Kind, of_kind};
+
+    /// The typed enums and the plugin table name the same loadable plugins, both ways.
+    #[test]
+    fn plugin_enums_match_the_table() {
+        let cases: [(Kind, Vec<&str>); 3] = [
+            (
+                Kind::Bsdf,
+                BsdfPlugin::ALL.iter().map(|(_, n)| *n).collect(),
+            ),
+            (
+                Kind::Shape,
+                ShapePlugin::ALL.iter().map(|(_, n)| *n).collect(),
+            ),
+            (
+                Kind::Emitter,
+                EmitterPlugin::ALL.iter().map(|(_, n)| *n).collect(),
+            ),
+        ];
+        for (kind, names) in cases {
+            let mut table: Vec<&str> = of_kind(kind)
+                .filter(|p| p.loads())
+                .map(|p| p.name)
+                .collect();
+            let mut names = names;
+            table.sort_unstable();
+            names.sort_unstable();
+            assert_eq!(
+                table, names,
+                "{kind:?}: the plugin table and the loader's enum differ"
+            );
+        }
     }
 }

@@ -12,8 +12,10 @@
 //! # Ok::<(), snell_scene::SceneError>(())
 //! ```
 //!
-//! What it owns: XML structure (`<default>`, `$name`, `-D`, `id`/`<ref>`, `<include>`), values and
-//! transforms, and the mapping of each supported plugin onto the renderer's types. What it must not
+//! What it owns: XML structure (`<default>`, `$name`, `-D`, `id`/`<ref>`, `<include>`, `<path>`
+//! and Mitsuba's file lookup), values, spectra and transforms, mesh files Mitsuba defines itself
+//! (`.serialized`), the table of every Mitsuba 3.9 plugin ([`plugins`]) that decides what is
+//! accepted, and the mapping of each supported plugin onto the renderer's types. What it must not
 //! know: how anything is rendered. Every problem is a [`SceneError`] with the file, line and column,
 //! what was found and what is accepted; harmless parameters that snell does not honour are
 //! [`Warning`]s. Nothing here panics on any input (the loader is fuzzed, see `fuzz/`).
@@ -25,19 +27,60 @@ mod build;
 pub mod error;
 pub mod metals;
 mod params;
+pub mod plugins;
+mod resolve;
+mod serialized;
+pub mod spectrum;
 mod transform;
 mod xml;
 
 pub use error::{Location, SceneError, Warning};
+#[doc(hidden)]
+pub use serialized::{MeshArrays, write as write_serialized};
 
+/// Parses mesh `shape_index` of a `.serialized` file's bytes, for the fuzz target (`fuzz/`): the
+/// vertex and triangle counts, or the error the loader would report.
+#[doc(hidden)]
+pub fn parse_serialized(bytes: &[u8], shape_index: u32) -> Result<(usize, usize), String> {
+    serialized::read(bytes, shape_index).map(|m| (m.positions.len(), m.indices.len()))
+}
+
+use resolve::Resolver;
 use snell_render::scene::Scene;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use xml::Elem;
 
-/// Collects every element with an `id` (except `<ref>`s), rejecting duplicates.
+/// Collects every element with an `id` (except `<ref>`s), rejecting duplicates, in document order;
+/// `<alias id="a" as="b"/>` makes `b` another name of the object `a` declared before it, as in Mitsuba.
 fn collect_ids<'a>(e: &'a Elem, ids: &mut HashMap<String, &'a Elem>) -> Result<(), SceneError> {
+    if e.tag == "alias" {
+        e.check_attrs(&["id", "as"])?;
+        let (src, dst) = (e.required("id")?, e.required("as")?);
+        if ids.contains_key(&dst.value) {
+            return Err(SceneError::Structure {
+                location: dst.loc.clone(),
+                message: format!("<alias>: the id '{}' already exists", dst.value),
+            });
+        }
+        let Some(&target) = ids.get(&src.value) else {
+            let known: Vec<&str> = ids.keys().map(String::as_str).collect();
+            return Err(SceneError::Unknown {
+                location: src.loc.clone(),
+                what: "object id in <alias> (it must be declared before the alias)".into(),
+                found: src.value.clone(),
+                suggestions: error::suggest(&src.value, known.iter().copied()),
+                accepted: {
+                    let mut k: Vec<String> = known.iter().map(|s| s.to_string()).collect();
+                    k.sort();
+                    k
+                },
+            });
+        };
+        ids.insert(dst.value.clone(), target);
+        return Ok(());
+    }
     if e.tag != "ref"
         && let Some(id) = e.attr("id")
     {
@@ -59,17 +102,53 @@ fn build(
     root: Elem,
     name: String,
     mut warnings: Vec<Warning>,
+    resolver: Resolver,
 ) -> Result<(Scene, Vec<Warning>), SceneError> {
     let mut ids = HashMap::new();
     collect_ids(&root, &mut ids)?;
-    let (built, w) = build::Builder::new(name, ids).scene(&root)?;
+    let (built, w) = build::Builder::new(name, &ids, resolver).scene(&root)?;
     warnings.extend(w);
-    Ok((built.scene, warnings))
+    Ok((built.scene, merge_warnings(warnings)))
+}
+
+/// One warning per distinct cause: warnings with the same message (a film parameter ignored in every
+/// one of hundreds of included meshes, say) become the first one, with the count and the first few
+/// other places appended, in the order they were first seen.
+fn merge_warnings(warnings: Vec<Warning>) -> Vec<Warning> {
+    const SHOWN: usize = 3;
+    let mut groups: Vec<(Warning, Vec<Location>)> = Vec::new();
+    let mut index: HashMap<String, usize> = HashMap::new();
+    for w in warnings {
+        match index.get(&w.message) {
+            Some(&i) => groups[i].1.push(w.location),
+            None => {
+                index.insert(w.message.clone(), groups.len());
+                groups.push((w, Vec::new()));
+            }
+        }
+    }
+    groups
+        .into_iter()
+        .map(|(mut w, more)| {
+            if !more.is_empty() {
+                let shown: Vec<String> = more.iter().take(SHOWN).map(|l| l.to_string()).collect();
+                w.message = format!(
+                    "{} ({} times; also at {}{})",
+                    w.message,
+                    more.len() + 1,
+                    shown.join(", "),
+                    if more.len() > SHOWN { ", …" } else { "" }
+                );
+            }
+            w
+        })
+        .collect()
 }
 
 /// Loads a scene file. `defines` are `-D name=value` pairs: they override the file's `<default>`s
-/// and are substituted for `$name` in attribute values. Relative file names (meshes, textures,
-/// includes) resolve against the directory of the file that names them.
+/// and are substituted for `$name` in attribute values. Relative file names resolve as in Mitsuba 3
+/// (`docs/scene-format.md`, "File names"): includes and spectrum files from the file that names
+/// them first, meshes and textures from the main file's `<path>` folders and its own folder.
 ///
 /// Returns the scene and the warnings (harmless parameters that are not honoured, unused `-D`s).
 pub fn load_file(
@@ -78,14 +157,14 @@ pub fn load_file(
 ) -> Result<(Scene, Vec<Warning>), SceneError> {
     let path = path.as_ref();
     let mut reader = xml::Reader::new(defines);
-    let root = reader.read_file(path, None)?;
+    let (root, resolver) = reader.read_file(path, None, &Resolver::default())?;
     reader.finish(&root.loc);
     let name = path
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("scene")
         .to_string();
-    build(root, name, std::mem::take(&mut reader.warnings))
+    build(root, name, std::mem::take(&mut reader.warnings), resolver)
 }
 
 /// Loads a scene from a string. `file` names it in messages (and gives the scene its name);
@@ -98,18 +177,16 @@ pub fn load_str(
 ) -> Result<(Scene, Vec<Warning>), SceneError> {
     let file = file.as_ref();
     let mut reader = xml::Reader::new(defines);
-    let root = reader.read_str(
-        xml_text,
-        Arc::new(file.to_path_buf()),
-        Arc::new(PathBuf::from(base_dir.as_ref())),
-    )?;
+    let mut resolver = Resolver::default();
+    resolver.prepend(PathBuf::from(base_dir.as_ref()));
+    let root = reader.read_str(xml_text, Arc::new(file.to_path_buf()), &mut resolver)?;
     reader.finish(&root.loc);
     let name = file
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("scene")
         .to_string();
-    build(root, name, std::mem::take(&mut reader.warnings))
+    build(root, name, std::mem::take(&mut reader.warnings), resolver)
 }
 
 /// Parses a `-D` argument `name=value`.
