@@ -109,6 +109,7 @@ impl Geometry {
     }
 
     /// Shape index and local primitive index of global primitive `prim`.
+    #[inline]
     pub fn locate(&self, prim: u32) -> (usize, usize) {
         let s = self.prim_start.partition_point(|&start| start <= prim) - 1;
         (s, (prim - self.prim_start[s]) as usize)
@@ -122,6 +123,7 @@ impl Geometry {
         }
     }
 
+    #[inline]
     fn finish(
         &self,
         prim: u32,
