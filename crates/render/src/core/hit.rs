@@ -7,7 +7,7 @@
 //! surface, so a reflected ray cannot re-hit the surface it leaves and a refracted ray cannot miss it.
 
 use super::frame::Frame;
-use super::ray::{Ray, next_float_down, next_float_up};
+use super::ray::Ray;
 use glam::{Vec2, Vec3};
 
 /// Everything the renderer needs to know about a ray-surface intersection.
@@ -43,15 +43,48 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, ng: Vec3, w: Vec3) -> Vec3 {
     if w.dot(ng) < 0.0 {
         offset = -offset;
     }
-    let mut po = p + offset;
-    for i in 0..3 {
-        if offset[i] > 0.0 {
-            po[i] = next_float_up(po[i]);
-        } else if offset[i] < 0.0 {
-            po[i] = next_float_down(po[i]);
-        }
+    let po = p + offset;
+    Vec3::new(
+        step_away(po.x, offset.x),
+        step_away(po.y, offset.y),
+        step_away(po.z, offset.z),
+    )
+}
+
+/// `x` moved one `f32` in the direction of `sign`'s sign (unchanged for zero or a non-finite `x`):
+/// exactly `next_float_up` / `next_float_down` (`core::ray`) for finite `x`, written as selects on the bits so
+/// the offset's random signs cost no mispredicted branches.
+#[inline(always)]
+fn step_away(x: f32, sign: f32) -> f32 {
+    let b = x.to_bits() as i32;
+    // Up: +0 and positives grow, −0 becomes the smallest positive, negatives shrink in magnitude.
+    let up = if b >= 0 {
+        b + 1
+    } else if b == i32::MIN {
+        1
+    } else {
+        b - 1
+    };
+    // Down: positives shrink, +0 becomes the smallest negative, negatives (−0 too) grow in magnitude.
+    let down = if b > 0 {
+        b - 1
+    } else if b == 0 {
+        i32::MIN + 1
+    } else {
+        b + 1
+    };
+    let stepped = if sign > 0.0 {
+        up
+    } else if sign < 0.0 {
+        down
+    } else {
+        b
+    };
+    if x.is_finite() {
+        f32::from_bits(stepped as u32)
+    } else {
+        x
     }
-    po
 }
 
 /// A ray leaving `hit` in the unit direction `w`, from the robustly offset origin.
@@ -95,6 +128,36 @@ pub fn spawn_ray_to_hit(from: &SurfaceHit, to: &SurfaceHit) -> (Ray, f32) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::core::ray::{next_float_down, next_float_up};
+
+    #[test]
+    fn step_away_is_next_float() {
+        for x in [
+            0.0f32,
+            -0.0,
+            1.0,
+            -1.0,
+            1e-38,
+            -1e-38,
+            f32::MIN_POSITIVE,
+            3.5e37,
+            -7.25,
+            f32::MAX,
+        ] {
+            assert_eq!(
+                step_away(x, 1.0).to_bits(),
+                next_float_up(x).to_bits(),
+                "{x} up"
+            );
+            assert_eq!(
+                step_away(x, -1.0).to_bits(),
+                next_float_down(x).to_bits(),
+                "{x} down"
+            );
+            assert_eq!(step_away(x, 0.0).to_bits(), x.to_bits());
+        }
+        assert!(step_away(f32::INFINITY, -1.0).is_infinite() && step_away(f32::NAN, 1.0).is_nan());
+    }
 
     #[test]
     fn offset_moves_to_the_side_of_w() {
