@@ -8,37 +8,17 @@ use snell_render::sampling::Pcg32;
 use snell_render::shape::Shape;
 use snell_render::shape::TriangleMesh;
 
-/// Seeded test inputs from the renderer's general-purpose PCG32, so the tests are reproducible.
-struct Rng(Pcg32);
-
-impl Rng {
-    fn f(&mut self) -> f32 {
-        self.0.next_f32()
-    }
-    fn range(&mut self, lo: f32, hi: f32) -> f32 {
-        lo + (hi - lo) * self.f()
-    }
-    fn vec(&mut self, lo: f32, hi: f32) -> Vec3 {
-        Vec3::new(self.range(lo, hi), self.range(lo, hi), self.range(lo, hi))
-    }
-    fn unit(&mut self) -> Vec3 {
-        loop {
-            let v = self.vec(-1.0, 1.0);
-            let l = v.length_squared();
-            if l > 1e-4 && l <= 1.0 {
-                return v / l.sqrt();
-            }
-        }
-    }
-}
+/// Seeded test inputs from the renderer's one generator (`sampling::Pcg32`), so the tests are
+/// reproducible.
+type Rng = Pcg32;
 
 fn soup(rng: &mut Rng, n: usize, size: f32) -> TriangleMesh {
     let mut positions = Vec::with_capacity(3 * n);
     let mut indices = Vec::with_capacity(n);
     for i in 0..n {
-        let c = rng.vec(-1.0, 1.0);
+        let c = rng.next_vec3(-1.0, 1.0);
         for _ in 0..3 {
-            positions.push(c + rng.vec(-size, size));
+            positions.push(c + rng.next_vec3(-size, size));
         }
         let b = 3 * i as u32;
         indices.push([b, b + 1, b + 2]);
@@ -50,8 +30,8 @@ fn soup(rng: &mut Rng, n: usize, size: f32) -> TriangleMesh {
 fn rays(rng: &mut Rng, n: usize, r: f32, aim: f32) -> Vec<Ray> {
     (0..n)
         .map(|_| {
-            let o = rng.unit() * r;
-            let target = rng.vec(-aim, aim);
+            let o = rng.unit_vector() * r;
+            let target = rng.next_vec3(-aim, aim);
             Ray::new(o, (target - o).normalize())
         })
         .collect()
@@ -63,7 +43,7 @@ fn compare(geo: &Geometry, rays: &[Ray], rng: &mut Rng) -> f32 {
     let mut ties = 0;
     for (k, ray) in rays.iter().enumerate() {
         let t_max = if k % 7 == 0 {
-            rng.range(0.5, 4.0)
+            rng.next_range(0.5, 4.0)
         } else {
             f32::INFINITY
         };
@@ -93,7 +73,7 @@ fn compare(geo: &Geometry, rays: &[Ray], rng: &mut Rng) -> f32 {
         let tm = if k % 2 == 0 {
             t_max
         } else {
-            rng.range(0.1, 5.0)
+            rng.next_range(0.1, 5.0)
         };
         assert_eq!(
             geo.occluded(ray, tm),
@@ -114,7 +94,7 @@ fn compare(geo: &Geometry, rays: &[Ray], rng: &mut Rng) -> f32 {
 
 #[test]
 fn random_triangle_soup_matches_brute_force() {
-    let mut rng = Rng(Pcg32::new(0x5EED_0001, 1));
+    let mut rng = Pcg32::new(0x5EED_0001, 1);
     let mesh = soup(&mut rng, 10_000, 0.06);
     let geo = Geometry::new(vec![Shape::mesh(mesh, Affine3A::IDENTITY).unwrap()]).unwrap();
     assert_eq!(geo.primitive_count(), 10_000);
@@ -127,14 +107,14 @@ fn random_triangle_soup_matches_brute_force() {
 #[test]
 fn axis_aligned_rays_and_rays_from_inside_match_brute_force() {
     // Zero direction components exercise the slab test's 0·∞ handling; inside origins the stack.
-    let mut rng = Rng(Pcg32::new(0x5EED_0002, 1));
+    let mut rng = Pcg32::new(0x5EED_0002, 1);
     let mesh = soup(&mut rng, 10_000, 0.05);
     let geo = Geometry::new(vec![Shape::mesh(mesh, Affine3A::IDENTITY).unwrap()]).unwrap();
     let axes = [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z];
     let rays: Vec<Ray> = (0..3000)
         .map(|i| {
-            let d = if i % 2 == 0 { axes[i % 6] } else { rng.unit() };
-            Ray::new(rng.vec(-1.0, 1.0), d)
+            let d = if i % 2 == 0 { axes[i % 6] } else { rng.unit_vector() };
+            Ray::new(rng.next_vec3(-1.0, 1.0), d)
         })
         .collect();
     let frac = compare(&geo, &rays, &mut rng);
@@ -143,7 +123,7 @@ fn axis_aligned_rays_and_rays_from_inside_match_brute_force() {
 
 #[test]
 fn meshes_and_analytic_shapes_share_one_bvh() {
-    let mut rng = Rng(Pcg32::new(0x5EED_0003, 1));
+    let mut rng = Pcg32::new(0x5EED_0003, 1);
     let mut shapes = vec![
         Shape::mesh(
             TriangleMesh::icosphere(4),
@@ -185,7 +165,7 @@ fn meshes_and_analytic_shapes_share_one_bvh() {
         .unwrap(),
     ];
     for i in 0..20 {
-        shapes.push(Shape::sphere(rng.vec(-1.0, 1.0), 0.02 + 0.01 * i as f32).unwrap());
+        shapes.push(Shape::sphere(rng.next_vec3(-1.0, 1.0), 0.02 + 0.01 * i as f32).unwrap());
     }
     let expected: usize = shapes.iter().map(Shape::primitive_count).sum();
     let geo = Geometry::new(shapes).unwrap();

@@ -11,33 +11,14 @@ use snell_render::sampling::Pcg32;
 use snell_render::shape::Shape;
 use snell_render::shape::TriangleMesh;
 
-/// Seeded test inputs from the renderer's general-purpose PCG32, so the tests are reproducible.
-struct Rng(Pcg32);
+/// Seeded test inputs from the renderer's one generator (`sampling::Pcg32`), so the tests are
+/// reproducible.
+type Rng = Pcg32;
 
-impl Rng {
-    fn next_u32(&mut self) -> u32 {
-        self.0.next_u32()
-    }
-    fn f(&mut self) -> f32 {
-        self.0.next_f32()
-    }
-    fn v3(&mut self) -> Vec3 {
-        Vec3::new(self.f(), self.f(), self.f())
-    }
-    fn unit(&mut self) -> Vec3 {
-        loop {
-            let v = 2.0 * self.v3() - 1.0;
-            let l = v.length_squared();
-            if l > 1e-4 && l <= 1.0 {
-                return v / l.sqrt();
-            }
-        }
-    }
-    /// A unit direction in the hemisphere around `n`.
-    fn hemisphere(&mut self, n: Vec3) -> Vec3 {
-        let d = self.unit();
-        if d.dot(n) < 0.0 { -d } else { d }
-    }
+/// A unit direction in the hemisphere around `n`.
+fn hemisphere(rng: &mut Rng, n: Vec3) -> Vec3 {
+    let d = rng.unit_vector();
+    if d.dot(n) < 0.0 { -d } else { d }
 }
 
 fn geo(shape: Shape) -> Geometry {
@@ -180,7 +161,7 @@ fn cuboid_hits_with_outward_normals() {
 
 #[test]
 fn flip_normals_reverses_the_outside() {
-    let mut rng = Rng(Pcg32::new(7, 1));
+    let mut rng = Pcg32::new(7, 1);
     for flip in [false, true] {
         let shapes = [
             Shape::sphere(Vec3::ZERO, 1.0).unwrap(),
@@ -195,9 +176,9 @@ fn flip_normals_reverses_the_outside() {
             let s = s.flip_normals(flip);
             let g = geo(s.clone());
             for _ in 0..200 {
-                let o = rng.unit() * 5.0;
+                let o = rng.unit_vector() * 5.0;
                 let h = g.intersect(
-                    &Ray::new(o, (0.3 * rng.unit() - o).normalize()),
+                    &Ray::new(o, (0.3 * rng.unit_vector() - o).normalize()),
                     f32::INFINITY,
                 );
                 let h = h.expect("aimed at the centre");
@@ -207,7 +188,7 @@ fn flip_normals_reverses_the_outside() {
                 assert!(h.shading.n.dot(h.ng) >= 0.0);
                 let outward = h.ng.dot(h.p) > 0.0;
                 assert_eq!(outward, !flip, "normal {} at {}", h.ng, h.p);
-                let smp = s.sample_area(rng.v3());
+                let smp = s.sample_area(rng.next_vec3(0.0, 1.0));
                 assert_eq!(smp.n.dot(smp.p) > 0.0, !flip);
             }
         }
@@ -298,9 +279,9 @@ fn crofton_area(
     let c = g.bounds().centroid();
     let mut crossings = 0usize;
     for _ in 0..lines {
-        let d = rng.unit();
+        let d = rng.unit_vector();
         let (s, t) = d.any_orthonormal_pair();
-        let (rho, phi) = (r * rng.f().sqrt(), 2.0 * PI * rng.f());
+        let (rho, phi) = (r * rng.next_f32().sqrt(), 2.0 * PI * rng.next_f32());
         let mut ray = Ray::new(c + rho * (phi.cos() * s + phi.sin() * t) - 2.0 * r * d, d);
         for _ in 0..64 {
             let Some(h) = g.intersect(&ray, f32::INFINITY) else {
@@ -317,7 +298,7 @@ fn crofton_area(
 
 #[test]
 fn area_sampling_is_on_the_surface_and_uniform() {
-    let mut rng = Rng(Pcg32::new(11, 1));
+    let mut rng = Pcg32::new(11, 1);
     let ellipsoid = Affine3A::from_scale_rotation_translation(
         Vec3::new(2.0, 0.5, 0.7),
         Quat::from_rotation_z(0.3),
@@ -396,7 +377,7 @@ fn area_sampling_is_on_the_surface_and_uniform() {
         let mut side = 0usize;
         let split = |p: Vec3| p.x > 0.8;
         for _ in 0..n {
-            let s = shape.sample_area(rng.v3());
+            let s = shape.sample_area(rng.next_vec3(0.0, 1.0));
             assert!(on_surface(s.p), "{name}: sample {} off the surface", s.p);
             assert!((s.n.length() - 1.0).abs() < 1e-5 && s.pdf_area == shape.pdf_area());
             let probe = g
@@ -436,7 +417,7 @@ fn area_sampling_is_on_the_surface_and_uniform() {
 
 #[test]
 fn spawned_rays_neither_self_intersect_nor_leak() {
-    let mut rng = Rng(Pcg32::new(13, 1));
+    let mut rng = Pcg32::new(13, 1);
     let far = Vec3::new(1e3, -1e3, 1e3);
     for radius in [1e-3f32, 1e-1, 1.0, 10.0, 1e3] {
         let cube_xf = Affine3A::from_scale_rotation_translation(
@@ -474,8 +455,8 @@ fn spawned_rays_neither_self_intersect_nor_leak() {
             let g = geo(s);
             let (mut self_hits, mut leaks, mut trials) = (0, 0, 0);
             for _ in 0..2000 {
-                let o = far + rng.unit() * 3.0 * radius;
-                let target = far + rng.unit() * 0.5 * radius;
+                let o = far + rng.unit_vector() * 3.0 * radius;
+                let target = far + rng.unit_vector() * 0.5 * radius;
                 let Some(h) = g.intersect(&Ray::new(o, (target - o).normalize()), f32::INFINITY)
                 else {
                     continue;
@@ -485,11 +466,11 @@ fn spawned_rays_neither_self_intersect_nor_leak() {
                 }
                 trials += 1;
                 // Reflection to the outside: convex shape, nothing more to hit.
-                let out = spawn_ray(&h, rng.hemisphere(h.ng));
+                let out = spawn_ray(&h, hemisphere(&mut rng, h.ng));
                 self_hits += g.intersect(&out, f32::INFINITY).is_some() as u32;
                 self_hits += g.occluded(&out, f32::INFINITY) as u32;
                 // Refraction inward: must reach the far side, then leave again without re-hitting.
-                let inward = spawn_ray(&h, rng.hemisphere(-h.ng));
+                let inward = spawn_ray(&h, hemisphere(&mut rng, -h.ng));
                 match g.intersect(&inward, f32::INFINITY) {
                     None => leaks += 1,
                     Some(h2) if k == 3 && near_edge(&h2) => {}
@@ -503,10 +484,10 @@ fn spawned_rays_neither_self_intersect_nor_leak() {
                             h.p,
                             h2.t
                         );
-                        let exit = spawn_ray(&h2, rng.hemisphere(h2.ng));
+                        let exit = spawn_ray(&h2, hemisphere(&mut rng, h2.ng));
                         self_hits += g.intersect(&exit, f32::INFINITY).is_some() as u32;
                         // Total internal reflection: stays inside, hits again.
-                        let tir = spawn_ray(&h2, rng.hemisphere(-h2.ng));
+                        let tir = spawn_ray(&h2, hemisphere(&mut rng, -h2.ng));
                         leaks += g.intersect(&tir, f32::INFINITY).is_none() as u32;
                     }
                 }
@@ -540,10 +521,10 @@ fn thin_shell_of_two_spheres_is_resolved() {
         Shape::sphere(c, 1.0 - 1e-4).unwrap().flip_normals(true),
     ])
     .unwrap();
-    let mut rng = Rng(Pcg32::new(17, 1));
+    let mut rng = Pcg32::new(17, 1);
     for _ in 0..2000 {
-        let o = c + rng.unit() * 3.0;
-        let mut ray = Ray::new(o, (c + rng.unit() * 0.5 - o).normalize());
+        let o = c + rng.unit_vector() * 3.0;
+        let mut ray = Ray::new(o, (c + rng.unit_vector() * 0.5 - o).normalize());
         let mut order = Vec::new();
         while let Some(h) = g.intersect(&ray, f32::INFINITY) {
             order.push(h.shape);
@@ -677,7 +658,7 @@ element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0
     let mut garbage =
         b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000\nproperty float x\n"
             .to_vec();
-    let mut rng = Rng(Pcg32::new(19, 1));
+    let mut rng = Pcg32::new(19, 1);
     garbage.extend((0..500).map(|_| rng.next_u32() as u8));
     bad.push(garbage);
     for (k, bytes) in bad.into_iter().enumerate() {
