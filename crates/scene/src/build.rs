@@ -558,8 +558,9 @@ impl<'a> Builder<'a> {
             self.warnings.push(Warning {
                 location: e.loc.clone(),
                 message: format!(
-                    "sampler '{ty}': snell draws independent samples (seeded per pixel and sample); \
-                     the image converges to the same result"
+                    "sampler '{ty}': snell always draws its own Owen-scrambled Sobol points (stratified \
+                     per pixel, seeded by seed, pixel and sample index); the image converges to the \
+                     same result"
                 ),
             });
         }

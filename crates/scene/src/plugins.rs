@@ -499,25 +499,30 @@ pub static PLUGINS: &[Plugin] = &[
     later(RFilter, "catmullrom", RENDERER),
     later(RFilter, "lanczos", RENDERER),
     // ----- samplers
-    yes(Sampler, "independent", &[r("sample_count"), r("seed")]),
+    partly(
+        Sampler,
+        "independent",
+        "Mitsuba's independent points (snell always uses its own Owen-scrambled Sobol points, stratified per pixel: the same expected image, less noise)",
+        &[r("sample_count"), r("seed")],
+    ),
     partly(
         Sampler,
         "stratified",
-        "stratification (snell draws independent samples: the same expected image)",
+        "Mitsuba's point pattern (snell always uses its own Owen-scrambled Sobol points, stratified per pixel: the same expected image)",
         &[
             r("sample_count"),
             r("seed"),
-            warn("jitter", "snell draws independent samples"),
+            warn("jitter", "snell always uses its own Owen-scrambled Sobol points"),
         ],
     ),
     partly(
         Sampler,
         "multijitter",
-        "stratification (snell draws independent samples: the same expected image)",
+        "Mitsuba's point pattern (snell always uses its own Owen-scrambled Sobol points, stratified per pixel: the same expected image)",
         &[
             r("sample_count"),
             r("seed"),
-            warn("jitter", "snell draws independent samples"),
+            warn("jitter", "snell always uses its own Owen-scrambled Sobol points"),
         ],
     ),
     later(Sampler, "orthogonal", RENDERER),
