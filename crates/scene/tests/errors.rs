@@ -390,7 +390,7 @@ fn harmless_parameters_are_warnings() {
     assert!(text.iter().any(|t| t.contains("'jitter'")), "{text:?}");
     assert!(
         text.iter()
-            .any(|t| t.contains("stratified") && t.contains("independent")),
+            .any(|t| t.contains("stratified") && t.contains("Owen-scrambled Sobol")),
         "{text:?}"
     );
     // An unused -D is a warning too.
