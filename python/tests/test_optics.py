@@ -1,5 +1,7 @@
-"""snell.optics against the Rust results (the `snell optics` CLI, and the same operations in numpy) and
-against physics: broadcasting, dtypes, TIR masks, R + T = 1, unit refracted vectors, Snell's law."""
+"""snell.optics against the Rust results (the `snell optics` CLI bit for bit; the same operations in
+numpy as a bindings check) and against physics written independently here: Fresnel's sine and tangent
+laws, transmission from the amplitude coefficients, broadcasting, dtypes, TIR masks, unit refracted
+vectors, Snell's law."""
 
 from __future__ import annotations
 
@@ -18,10 +20,18 @@ ROOT = Path(__file__).resolve().parents[2]
 PAIRS = [(1.0, 1.5), (1.5, 1.0), (1.0, 1.33), (1.33, 1.0), (1.0, 5.0), (2.4, 1.2), (1.2, 1.2)]
 
 
-def snell_cli() -> Path | None:
+def snell_cli() -> Path:
+    """The `snell` binary: `SNELL_BIN`, else a built one in target/, else built here with cargo."""
     env = os.environ.get("SNELL_BIN")
-    candidates = [Path(env)] if env else [ROOT / "target" / "release" / "snell", ROOT / "target" / "debug" / "snell"]
-    return next((p for p in candidates if p.is_file()), None)
+    if env:
+        assert Path(env).is_file(), f"SNELL_BIN={env} is not a file"
+        return Path(env)
+    candidates = [ROOT / "target" / "release" / "snell", ROOT / "target" / "debug" / "snell"]
+    found = next((p for p in candidates if p.is_file()), None)
+    if found is None:
+        subprocess.run(["cargo", "build", "-p", "snell-cli"], cwd=ROOT, check=True)
+        found = ROOT / "target" / "debug" / "snell"
+    return found
 
 
 def bits(a: np.ndarray) -> np.ndarray:
@@ -42,8 +52,6 @@ def assert_bits(a, b):
 @pytest.mark.parametrize("eta1,eta2", PAIRS)
 def test_fresnel_matches_the_rust_cli_bit_for_bit(eta1, eta2):
     exe = snell_cli()
-    if exe is None:
-        pytest.skip("the snell binary is not built (cargo build -p snell-cli); set SNELL_BIN")
     out = subprocess.run(
         [str(exe), "optics", "--eta1", repr(eta1), "--eta2", repr(eta2), "--theta", "0:90:0.25", "--format", "json"],
         check=True, capture_output=True, text=True,
@@ -70,7 +78,11 @@ def test_fresnel_matches_the_rust_cli_bit_for_bit(eta1, eta2):
 
 
 def reference_fresnel(c, eta1, eta2, model):
-    """The Rust `Interface` methods transcribed operation for operation in numpy (of c's dtype)."""
+    """The Rust `Interface` methods transcribed operation for operation in numpy (of c's dtype).
+
+    A bindings check only: it shows that the binding calls the Rust code at the argument's precision
+    (same bits), not that the physics is right; `test_reflection_and_energy` checks the physics against
+    formulations written independently of the code."""
     t = c.dtype.type
     one, half = t(1), t(0.5)
     c = np.fmin(np.fmax(t(0), c), one)  # clamp_to: NaN-ignoring max, min (NaN → 0)
@@ -257,12 +269,27 @@ def test_reflection_and_energy(eta1, eta2):
     cos_i = np.linspace(0, 1, 1001)
     for model in optics.MODELS:
         R = optics.fresnel(cos_i, eta1, eta2, model=model)
-        T = optics.transmittance(cos_i, eta1, eta2, model=model)
         assert np.all((R >= 0) & (R <= 1))
-        np.testing.assert_allclose(R + T, 1.0, atol=2e-16)  # R + T = 1 (29b)
-    R = optics.fresnel(cos_i, eta1, eta2)
-    np.testing.assert_allclose(R, 0.5 * (optics.fresnel(cos_i, eta1, eta2, "s") + optics.fresnel(cos_i, eta1, eta2, "p")))
-    np.testing.assert_allclose(R[-1], ((eta1 - eta2) / (eta1 + eta2)) ** 2, rtol=1e-12)  # R0 (31)
+    # Independently of (27a, 27b): Fresnel's sine and tangent laws with θt from Snell's law (15) ...
+    theta_i = np.arccos(cos_i[1:-1])
+    sin_t = eta1 / eta2 * np.sin(theta_i)
+    ok = sin_t < 1
+    theta_t = np.arcsin(sin_t[ok])
+    ti = theta_i[ok]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rs = np.where(ti == theta_t, 0.0, (np.sin(ti - theta_t) / np.sin(ti + theta_t)) ** 2)
+        rp = np.where(ti == theta_t, 0.0, (np.tan(ti - theta_t) / np.tan(ti + theta_t)) ** 2)
+    c = cos_i[1:-1][ok]
+    np.testing.assert_allclose(optics.fresnel(c, eta1, eta2, "s"), rs, atol=1e-12)
+    np.testing.assert_allclose(optics.fresnel(c, eta1, eta2, "p"), rp, atol=1e-12)
+    np.testing.assert_allclose(optics.fresnel(c, eta1, eta2), 0.5 * (rs + rp), atol=1e-12)
+    # ... and the transmitted power from the amplitude transmission coefficients (energy, not 1 − R).
+    ct = np.cos(theta_t)
+    ts = 2 * eta1 * c / (eta1 * c + eta2 * ct)
+    tp = 2 * eta1 * c / (eta2 * c + eta1 * ct)
+    T = 0.5 * (eta2 * ct) / (eta1 * c) * (ts**2 + tp**2)
+    np.testing.assert_allclose(optics.transmittance(c, eta1, eta2), T, atol=1e-12)
+    np.testing.assert_allclose(optics.fresnel(1.0, eta1, eta2), ((eta1 - eta2) / (eta1 + eta2)) ** 2, rtol=1e-12)  # R0 (31)
 
 
 def test_special_angles():

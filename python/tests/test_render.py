@@ -108,7 +108,17 @@ def test_the_gil_is_released_while_rendering_and_computing():
 
     scene = snell.showcase(64, 48)
     big = np.random.default_rng(0).random(4_000_000)
-    for work in (lambda: snell.render(scene, spp=96, threads=1), lambda: [optics.fresnel(big, 1.0, 1.5) for _ in range(4)]):
+
+    def for_a_while(call):
+        # Repeats the native call for at least 0.5 s, so the check below always has time to count.
+        def work():
+            end = time.perf_counter() + 0.5
+            while time.perf_counter() < end:
+                call()
+
+        return work
+
+    for work in (for_a_while(lambda: snell.render(scene, spp=16, threads=1)), for_a_while(lambda: optics.fresnel(big, 1.0, 1.5))):
         t = threading.Thread(target=work)
         t.start()
         wakeups, start = 0, time.perf_counter()
@@ -117,5 +127,7 @@ def test_the_gil_is_released_while_rendering_and_computing():
             wakeups += 1
         elapsed = time.perf_counter() - start
         t.join()
-        # Holding the GIL would allow at most a couple of wake-ups around the native call.
-        assert elapsed < 0.05 or wakeups >= 10, (wakeups, elapsed)
+        assert elapsed >= 0.5, elapsed
+        # Holding the GIL would allow about one wake-up per native call; released, the main thread
+        # wakes every millisecond or so (every few on a loaded machine: still over 100 times).
+        assert wakeups >= 40, (wakeups, elapsed)

@@ -199,19 +199,36 @@ proptest! {
         }
     }
 
-    /// The angle-based functions in `fresnel` agree with the interface built from cos θi.
+    /// The angle-based functions in `fresnel` and each `FresnelModel` against formulations written here
+    /// independently of (27a, 27b): Fresnel's sine and tangent laws, R⊥ = sin²(θi − θt) / sin²(θi + θt)
+    /// and R∥ = tan²(θi − θt) / tan²(θi + θt) with θt from Snell's law (15), and Schlick's (30) and
+    /// (32) from R0 (31) and those angles.
     #[test]
-    fn fresnel_functions_match_interface(theta in 0.0f64..core::f64::consts::FRAC_PI_2, eta1 in index(), eta2 in index()) {
+    fn fresnel_functions_match_the_sine_and_tangent_laws(theta in 1e-3f64..core::f64::consts::FRAC_PI_2 - 1e-3, eta1 in index(), eta2 in index()) {
+        let sin_t = eta1 / eta2 * theta.sin();
+        let r0 = ((eta1 - eta2) / (eta1 + eta2)).powi(2);
+        let (rs, rp, ct) = if sin_t >= 1.0 {
+            (1.0, 1.0, 0.0)
+        } else {
+            let tt = sin_t.asin();
+            let rs = if (theta - tt).abs() == 0.0 { 0.0 } else { ((theta - tt).sin() / (theta + tt).sin()).powi(2) };
+            let rp = if (theta - tt).abs() == 0.0 { 0.0 } else { ((theta - tt).tan() / (theta + tt).tan()).powi(2) };
+            (rs, rp, tt.cos())
+        };
+        let near = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + b.abs());
+        prop_assert!(near(fresnel::r_s(theta, eta1, eta2), rs), "R⊥ {} vs {rs}", fresnel::r_s(theta, eta1, eta2));
+        prop_assert!(near(fresnel::r_p(theta, eta1, eta2), rp), "R∥ {} vs {rp}", fresnel::r_p(theta, eta1, eta2));
+        let r = 0.5 * (rs + rp);
+        prop_assert!(near(fresnel::reflectance(theta, eta1, eta2), r));
+        prop_assert!(near(fresnel::transmittance(theta, eta1, eta2), 1.0 - r));
+        let schlick = r0 + (1.0 - r0) * (1.0 - theta.cos()).powi(5);
+        prop_assert!(near(fresnel::schlick(theta, eta1, eta2), schlick));
+        let schlick2 = if eta1 <= eta2 { schlick } else if sin_t >= 1.0 { 1.0 } else { r0 + (1.0 - r0) * (1.0 - ct).powi(5) };
+        prop_assert!(near(fresnel::schlick2(theta, eta1, eta2), schlick2));
         let it = Interface::new(theta.cos(), eta1, eta2);
-        prop_assert_eq!(fresnel::r_s(theta, eta1, eta2), it.r_s());
-        prop_assert_eq!(fresnel::r_p(theta, eta1, eta2), it.r_p());
-        prop_assert_eq!(fresnel::reflectance(theta, eta1, eta2), it.reflectance());
-        prop_assert_eq!(fresnel::transmittance(theta, eta1, eta2), it.transmittance());
-        prop_assert_eq!(fresnel::schlick(theta, eta1, eta2), it.schlick());
-        prop_assert_eq!(fresnel::schlick2(theta, eta1, eta2), it.schlick2());
-        prop_assert_eq!(it.fresnel(FresnelModel::Exact), it.reflectance());
-        prop_assert_eq!(it.fresnel(FresnelModel::Schlick), it.schlick());
-        prop_assert_eq!(it.fresnel(FresnelModel::Schlick2), it.schlick2());
+        prop_assert!(near(it.fresnel(FresnelModel::Exact), r));
+        prop_assert!(near(it.fresnel(FresnelModel::Schlick), schlick));
+        prop_assert!(near(it.fresnel(FresnelModel::Schlick2), schlick2));
     }
 
     /// Snell's law with the refraction vector compared to an independent construction: rotate the

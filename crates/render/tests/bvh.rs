@@ -113,7 +113,11 @@ fn axis_aligned_rays_and_rays_from_inside_match_brute_force() {
     let axes = [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z];
     let rays: Vec<Ray> = (0..3000)
         .map(|i| {
-            let d = if i % 2 == 0 { axes[i % 6] } else { rng.unit_vector() };
+            let d = if i % 2 == 0 {
+                axes[i % 6]
+            } else {
+                rng.unit_vector()
+            };
             Ray::new(rng.next_vec3(-1.0, 1.0), d)
         })
         .collect();

@@ -370,7 +370,14 @@ fn area_sampling_is_on_the_surface_and_uniform() {
                 shape.area()
             );
         }
-        assert!((shape.pdf_area() * shape.area() - 1.0).abs() < 1e-6);
+        // The sampling density is uniform by the true area (not merely 1/area() by definition).
+        if exact_area.is_finite() {
+            assert!(
+                (1.0 / shape.pdf_area() - exact_area).abs() < 1e-4 * exact_area,
+                "{name}: pdf {} vs 1/{exact_area}",
+                shape.pdf_area()
+            );
+        }
         let g = geo(shape.clone());
         // Samples lie on the surface (implicit test, or hit by a ray shot at them along -n).
         let n = 20_000;

@@ -512,7 +512,10 @@ pub static PLUGINS: &[Plugin] = &[
         &[
             r("sample_count"),
             r("seed"),
-            warn("jitter", "snell always uses its own Owen-scrambled Sobol points"),
+            warn(
+                "jitter",
+                "snell always uses its own Owen-scrambled Sobol points",
+            ),
         ],
     ),
     partly(
@@ -522,7 +525,10 @@ pub static PLUGINS: &[Plugin] = &[
         &[
             r("sample_count"),
             r("seed"),
-            warn("jitter", "snell always uses its own Owen-scrambled Sobol points"),
+            warn(
+                "jitter",
+                "snell always uses its own Owen-scrambled Sobol points",
+            ),
         ],
     ),
     later(Sampler, "orthogonal", RENDERER),

@@ -5,7 +5,11 @@
 //! - the image mean (per channel) is within 1% of the high-sample Mitsuba reference;
 //! - snell's per-pixel RMSE against the reference is at most 1.25× the RMSE of an independent
 //!   Mitsuba render at the same sample count (seed 1): snell is as close to the answer as Mitsuba
-//!   itself is at equal samples, so there is no bias beyond noise.
+//!   itself is at equal samples;
+//! - and, because snell's stratified sampler has less error per sample than Mitsuba's independent
+//!   one (which would let a small bias hide under the second criterion), a bias bound against the
+//!   high-sample reference: at 4× the samples snell's RMSE must fall to at most 0.625× (noise alone
+//!   gives about 0.52×, less for a stratified sampler; a bias b would hold it near b).
 //!
 //! `underwater` has the camera inside a medium (water, n = 1.333): it checks the (η1/η2)² radiance
 //! scaling across the surface, in Mitsuba's convention.
@@ -39,6 +43,8 @@ struct Figures {
     mean_ref: [f32; 3],
     rmse_snell: f64,
     rmse_mitsuba: f64,
+    /// snell's RMSE against the reference at 4× the samples.
+    rmse_snell_4x: f64,
 }
 
 impl Figures {
@@ -50,6 +56,9 @@ impl Figures {
     fn ratio(&self) -> f64 {
         self.rmse_snell / self.rmse_mitsuba
     }
+    fn falloff(&self) -> f64 {
+        self.rmse_snell_4x / self.rmse_snell
+    }
 }
 
 impl std::fmt::Display for Figures {
@@ -57,14 +66,18 @@ impl std::fmt::Display for Figures {
         write!(
             f,
             "{}: mean snell {:?} vs Mitsuba reference {:?} (worst channel {:+.2}%); RMSE snell {:.5} \
-             vs independent Mitsuba {:.5} at {SPP} spp (ratio {:.3})",
+             vs independent Mitsuba {:.5} at {SPP} spp (ratio {:.3}); at {} spp {:.5} ({:.3}× the \
+             {SPP}-spp RMSE)",
             self.scene,
             self.mean_snell,
             self.mean_ref,
             100.0 * self.mean_error(),
             self.rmse_snell,
             self.rmse_mitsuba,
-            self.ratio()
+            self.ratio(),
+            4 * SPP,
+            self.rmse_snell_4x,
+            self.falloff()
         )
     }
 }
@@ -81,11 +94,17 @@ fn compare(scene: &'static str) -> Figures {
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.integrator.name(), "path", "{scene}");
     let settings = s.settings.clone();
+    assert_eq!(settings.spp, SPP, "{scene}");
     let (film, stats) = RenderJob::with_settings(&s, settings.clone())
         .run()
         .unwrap_or_else(|e| panic!("{scene}: {e}"));
     assert_eq!(stats.nonfinite, 0, "{scene}: non-finite samples");
     let image = film.full_image();
+    let mut settings_4x = settings.clone();
+    settings_4x.spp = 4 * SPP;
+    let (film_4x, _) = RenderJob::with_settings(&s, settings_4x)
+        .run()
+        .unwrap_or_else(|e| panic!("{scene}: {e}"));
     let (ms, bad) = image_stats(&image);
     assert_eq!(bad, 0, "{scene}");
     let (mr, _) = image_stats(&reference);
@@ -95,6 +114,7 @@ fn compare(scene: &'static str) -> Figures {
         mean_ref: mr.to_array(),
         rmse_snell: rmse(&image, &reference).unwrap(),
         rmse_mitsuba: rmse(&independent, &reference).unwrap(),
+        rmse_snell_4x: rmse(&film_4x.full_image(), &reference).unwrap(),
     }
 }
 
@@ -103,6 +123,15 @@ fn example_scenes_agree_with_mitsuba3() {
     let mut failures = Vec::new();
     // `SNELL_MITSUBA_ONLY=a,b` restricts the run to some scenes (while debugging one).
     let only = std::env::var("SNELL_MITSUBA_ONLY").ok();
+    if let Some(o) = &only {
+        // A misspelt filter must not turn the test into one that checks nothing.
+        for name in o.split(',') {
+            assert!(
+                SCENES.contains(&name),
+                "SNELL_MITSUBA_ONLY names '{name}', which is not a scene of this test: {SCENES:?}"
+            );
+        }
+    }
     for scene in SCENES {
         if let Some(o) = &only
             && !o.split(',').any(|s| s == *scene)
@@ -111,7 +140,7 @@ fn example_scenes_agree_with_mitsuba3() {
         }
         let f = compare(scene);
         eprintln!("{f}");
-        if f.mean_error() > 0.01 || f.ratio() > 1.25 {
+        if f.mean_error() > 0.01 || f.ratio() > 1.25 || f.falloff() > 0.625 {
             failures.push(f.to_string());
         }
     }
