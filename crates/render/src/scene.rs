@@ -4,7 +4,7 @@
 
 use crate::Color;
 use crate::accel::Geometry;
-use crate::bsdf::Bsdf;
+use crate::bsdf::{Bsdf, Conductor, Roughness};
 use crate::camera::Camera;
 use crate::core::{Ray, SurfaceHit};
 use crate::error::RenderError;
@@ -12,6 +12,7 @@ use crate::integrator::Integrator;
 use crate::light::Light;
 use crate::render::RenderSettings;
 use crate::shape::Shape;
+use crate::texture::Texture;
 
 /// A scene ready to render.
 #[derive(Debug)]
@@ -230,23 +231,69 @@ fn check_ior(what: &str, v: f32) -> Result<(), RenderError> {
     }
 }
 
+fn validate_conductor(c: &Conductor) -> Result<(), RenderError> {
+    if let Some((eta, k)) = c.index {
+        check_color("conductor eta", eta)?;
+        check_color("conductor k", k)?;
+        if eta.min_element() <= 0.0 && k.min_element() <= 0.0 {
+            return Err(RenderError::invalid(
+                "conductor eta/k",
+                eta,
+                "eta > 0 or k > 0",
+            ));
+        }
+    }
+    check_color("specular_reflectance", c.specular_reflectance)
+}
+
+/// Roughness: finite and ≥ 0 (values below `MIN_ALPHA` are raised to it, as Mitsuba).
+fn validate_roughness(r: &Roughness) -> Result<(), RenderError> {
+    for (what, t) in [("alpha_u", &r.alpha_u), ("alpha_v", &r.alpha_v)] {
+        check_texture(what, t)?;
+    }
+    Ok(())
+}
+
+fn check_texture(what: &str, t: &Texture) -> Result<(), RenderError> {
+    let ok = match t {
+        Texture::Constant(c) => c.is_finite() && c.min_element() >= 0.0,
+        Texture::Checkerboard { color0, color1, .. } => {
+            color0.is_finite()
+                && color1.is_finite()
+                && color0.min_element() >= 0.0
+                && color1.min_element() >= 0.0
+        }
+        Texture::Bitmap { image, .. } => image
+            .pixels
+            .iter()
+            .all(|p| p.is_finite() && p.min_element() >= 0.0),
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(RenderError::invalid(what, "a texture", "finite values ≥ 0"))
+    }
+}
+
+/// Two indices that must differ (Mitsuba rejects `int_ior == ext_ior` for rough boundaries: the
+/// generalised half vector is undefined without refraction).
+fn check_distinct_iors(int_ior: f32, ext_ior: f32) -> Result<(), RenderError> {
+    check_ior("int_ior", int_ior)?;
+    check_ior("ext_ior", ext_ior)?;
+    if int_ior == ext_ior {
+        return Err(RenderError::invalid(
+            "int_ior",
+            int_ior,
+            "an index different from ext_ior",
+        ));
+    }
+    Ok(())
+}
+
 fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
     match m {
         Bsdf::Diffuse(_) => Ok(()),
-        Bsdf::Conductor(c) => {
-            if let Some((eta, k)) = c.index {
-                check_color("conductor eta", eta)?;
-                check_color("conductor k", k)?;
-                if eta.min_element() <= 0.0 && k.min_element() <= 0.0 {
-                    return Err(RenderError::invalid(
-                        "conductor eta/k",
-                        eta,
-                        "eta > 0 or k > 0",
-                    ));
-                }
-            }
-            check_color("specular_reflectance", c.specular_reflectance)
-        }
+        Bsdf::Conductor(c) => validate_conductor(c),
         Bsdf::Dielectric(d) => {
             check_ior("int_ior", d.int_ior)?;
             check_ior("ext_ior", d.ext_ior)?;
@@ -260,6 +307,30 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
         Bsdf::TwoSided(t) => {
             validate_material(&t.front)?;
             validate_material(&t.back)
+        }
+        Bsdf::RoughConductor(c) => {
+            validate_conductor(&c.conductor)?;
+            validate_roughness(&c.roughness)
+        }
+        Bsdf::RoughDielectric(d) => {
+            check_distinct_iors(d.int_ior, d.ext_ior)?;
+            validate_roughness(&d.roughness)?;
+            check_color("specular_reflectance", d.specular_reflectance)?;
+            check_color("specular_transmittance", d.specular_transmittance)
+        }
+        Bsdf::Plastic(p) => {
+            check_ior("int_ior", p.int_ior())?;
+            check_ior("ext_ior", p.ext_ior())?;
+            check_texture("diffuse_reflectance", p.diffuse_reflectance())?;
+            check_color("specular_reflectance", p.specular_reflectance())
+        }
+        Bsdf::RoughPlastic(p) => {
+            check_distinct_iors(p.int_ior(), p.ext_ior())?;
+            if !(p.alpha().is_finite() && p.alpha() >= 0.0) {
+                return Err(RenderError::invalid("alpha", p.alpha(), "finite and ≥ 0"));
+            }
+            check_texture("diffuse_reflectance", p.diffuse_reflectance())?;
+            check_color("specular_reflectance", p.specular_reflectance())
         }
     }
 }

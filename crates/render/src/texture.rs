@@ -50,6 +50,33 @@ impl Texture {
         }
     }
 
+    /// The value for a float slot (a roughness): the value itself for a grey texture, the luminance
+    /// (Rec. 709 weights, which sum to 1) for a colour one, as Mitsuba's `Texture::eval_1`.
+    pub fn eval_1(&self, uv: Vec2) -> f32 {
+        let c = self.eval(uv);
+        // Exactly the value for grey, where the weighted sum could round away from it.
+        if c.x == c.y && c.y == c.z {
+            c.x
+        } else {
+            luminance(c)
+        }
+    }
+
+    /// The mean over channels and over the texture (Mitsuba's `Texture::mean`, used to weigh lobe
+    /// choices): exact for constants and checkerboards (half the area each), the pixel mean for
+    /// bitmaps.
+    pub fn mean(&self) -> f32 {
+        let m = |c: &Color| (c.x + c.y + c.z) / 3.0;
+        match self {
+            Texture::Constant(c) => m(c),
+            Texture::Checkerboard { color0, color1, .. } => 0.5 * (m(color0) + m(color1)),
+            Texture::Bitmap { image, .. } => {
+                let n = image.pixels.len().max(1) as f64;
+                (image.pixels.iter().map(|p| f64::from(m(p))).sum::<f64>() / n) as f32
+            }
+        }
+    }
+
     /// The largest channel value anywhere (a bound used to skip black surfaces).
     pub fn max_value(&self) -> f32 {
         match self {
@@ -63,6 +90,12 @@ impl Texture {
                 .fold(0.0f32, |m, p| m.max(p.max_element())),
         }
     }
+}
+
+/// Rec. 709 luminance of linear RGB.
+#[inline]
+pub fn luminance(c: Color) -> f32 {
+    0.212_671 * c.x + 0.715_160 * c.y + 0.072_169 * c.z
 }
 
 /// Bilinear lookup with wrap-around; texel centres at half-integers.

@@ -25,18 +25,33 @@
 //! geometric normal) they are black; wrap them in [`TwoSided`] to use both sides. Dielectrics are
 //! two-sided by nature: the side decides which index is η1.
 //!
+//! Microfacet BSDFs ([`RoughConductor`], [`RoughDielectric`], [`RoughPlastic`]) share
+//! `microfacet.rs` (Beckmann and GGX, Smith masking, visible-normal sampling); their lobes are
+//! glossy, so the path tracer samples them with MIS and the Whitted tracer evaluates them for direct
+//! light only. [`Plastic`] has a delta (coating) and a diffuse lobe.
+//!
 //! Files: `mod.rs` the interface and the [`Bsdf`] enum; one file per BSDF. Must not know: shapes,
 //! lights, integrators, files.
 
 mod conductor;
 mod dielectric;
 mod diffuse;
+pub mod microfacet;
+mod plastic;
+mod roughconductor;
+mod roughdielectric;
+mod roughplastic;
 mod thin;
 mod twosided;
 
 pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
+pub use microfacet::{MicrofacetDistribution, MicrofacetType, Roughness};
+pub use plastic::{PLASTIC_EXT_IOR, PLASTIC_INT_IOR, Plastic, fresnel_diffuse_reflectance};
+pub use roughconductor::RoughConductor;
+pub use roughdielectric::RoughDielectric;
+pub use roughplastic::RoughPlastic;
 pub use thin::ThinDielectric;
 pub use twosided::TwoSided;
 
@@ -208,6 +223,12 @@ impl LocalHit {
     }
 }
 
+/// `c` where every channel is finite, else black: BSDFs never hand out NaN or infinity.
+#[inline]
+pub(crate) fn finite_or_zero(c: Color) -> Color {
+    if c.is_finite() { c } else { Color::ZERO }
+}
+
 #[inline]
 fn flip_z(v: Vec3) -> Vec3 {
     Vec3::new(v.x, v.y, -v.z)
@@ -296,6 +317,14 @@ pub enum Bsdf {
     ThinDielectric(ThinDielectric),
     /// One BSDF on the front and one (possibly the same) on the back, normals flipped on the back.
     TwoSided(TwoSided),
+    /// A rough metal: microfacet mirrors with the conductor Fresnel.
+    RoughConductor(RoughConductor),
+    /// A rough dielectric boundary (frosted glass): microfacet reflection and refraction.
+    RoughDielectric(RoughDielectric),
+    /// Smooth plastic: a delta coating reflection over a diffuse base.
+    Plastic(Plastic),
+    /// Rough plastic: a microfacet coating reflection over a diffuse base.
+    RoughPlastic(RoughPlastic),
 }
 
 impl Bsdf {
@@ -308,6 +337,12 @@ impl Bsdf {
                 BsdfFlags::DELTA_REFLECTION | BsdfFlags::DELTA_TRANSMISSION
             }
             Bsdf::TwoSided(m) => m.flags(),
+            Bsdf::RoughConductor(_) => BsdfFlags::GLOSSY_REFLECTION,
+            Bsdf::RoughDielectric(_) => {
+                BsdfFlags::GLOSSY_REFLECTION | BsdfFlags::GLOSSY_TRANSMISSION
+            }
+            Bsdf::Plastic(_) => BsdfFlags::DELTA_REFLECTION | BsdfFlags::DIFFUSE_REFLECTION,
+            Bsdf::RoughPlastic(_) => BsdfFlags::GLOSSY_REFLECTION | BsdfFlags::DIFFUSE_REFLECTION,
         }
     }
 
@@ -321,6 +356,10 @@ impl Bsdf {
             Bsdf::Dielectric(m) => m.sample(ctx, h, u1),
             Bsdf::ThinDielectric(m) => m.sample(ctx, h, u1),
             Bsdf::TwoSided(m) => m.sample(ctx, h, u1, u2),
+            Bsdf::RoughConductor(m) => m.sample(ctx, h, u2),
+            Bsdf::RoughDielectric(m) => m.sample(ctx, h, u1, u2),
+            Bsdf::Plastic(m) => m.sample(ctx, h, u1, u2),
+            Bsdf::RoughPlastic(m) => m.sample(ctx, h, u1, u2),
         }
     }
 
@@ -330,6 +369,10 @@ impl Bsdf {
             Bsdf::Diffuse(m) => m.eval(ctx, h, wi),
             Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => Color::ZERO,
             Bsdf::TwoSided(m) => m.eval(ctx, h, wi),
+            Bsdf::RoughConductor(m) => m.eval(ctx, h, wi),
+            Bsdf::RoughDielectric(m) => m.eval(ctx, h, wi),
+            Bsdf::Plastic(m) => m.eval(ctx, h, wi),
+            Bsdf::RoughPlastic(m) => m.eval(ctx, h, wi),
         }
     }
 
@@ -339,6 +382,10 @@ impl Bsdf {
             Bsdf::Diffuse(m) => m.pdf(ctx, h, wi),
             Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => 0.0,
             Bsdf::TwoSided(m) => m.pdf(ctx, h, wi),
+            Bsdf::RoughConductor(m) => m.pdf(ctx, h, wi),
+            Bsdf::RoughDielectric(m) => m.pdf(ctx, h, wi),
+            Bsdf::Plastic(m) => m.pdf(ctx, h, wi),
+            Bsdf::RoughPlastic(m) => m.pdf(ctx, h, wi),
         }
     }
 }
