@@ -1,0 +1,1065 @@
+//! The microfacet BSDFs (roughconductor, roughdielectric, plastic, roughplastic) against their own
+//! pdfs (χ² goodness of fit, as Mitsuba's `chi2` and pbrt-v4's `bsdfs_test.cpp`), against Walter et
+//! al. 2007's formulas integrated here in f64, against reciprocity, and against the smooth BSDFs
+//! they become as α → 0.
+
+use glam::{Affine3A, Quat, Vec2, Vec3};
+use snell_optics::{FresnelModel, Interface};
+use snell_render::Color;
+use snell_render::bsdf::{
+    Bsdf, BsdfContext, BsdfFlags, Conductor, Dielectric, Diffuse, LocalHit, MicrofacetType,
+    PLASTIC_EXT_IOR, PLASTIC_INT_IOR, Plastic, RoughConductor, RoughDielectric, RoughPlastic,
+    Roughness, TransportMode,
+};
+use snell_render::camera::{Camera, FovAxis};
+use snell_render::film::Filter;
+use snell_render::integrator::Integrator;
+use snell_render::light::Light;
+use snell_render::render::{RenderJob, RenderSettings};
+use snell_render::sampling::Pcg32;
+use snell_render::scene::{Scene, SceneBuilder};
+use snell_render::shape::Shape;
+use snell_render::texture::Texture;
+use std::f64::consts::PI;
+
+use MicrofacetType::{Beckmann, Ggx};
+
+const GOLD_ETA: Color = Color::new(0.143_119, 0.374_957, 1.442_479);
+const GOLD_K: Color = Color::new(3.983_160, 2.385_721, 1.603_215);
+
+/// A unit direction at polar angle `theta_deg` from +z (or −z for `below`) and azimuth `phi`.
+fn dir(theta_deg: f64, phi: f64) -> Vec3 {
+    let t = theta_deg.to_radians();
+    Vec3::new(
+        (t.sin() * phi.cos()) as f32,
+        (t.sin() * phi.sin()) as f32,
+        t.cos() as f32,
+    )
+}
+
+/// A hit on a flat surface whose geometric normal is the shading normal.
+fn hit(wo: Vec3) -> LocalHit {
+    LocalHit {
+        wo,
+        ng: Vec3::Z,
+        uv: Vec2::new(0.3, 0.7),
+    }
+}
+
+fn u2(rng: &mut Pcg32) -> Vec2 {
+    Vec2::new(rng.next_f32(), rng.next_f32())
+}
+
+/// (name, distribution, α_u, α_v, sample_visible): rough, near-smooth, anisotropic, and the
+/// whole-distribution sampling path.
+fn distributions() -> Vec<(MicrofacetType, f32, f32, bool)> {
+    vec![
+        (Beckmann, 0.5, 0.5, true),
+        (Beckmann, 0.05, 0.05, true),
+        (Beckmann, 0.1, 0.4, true),
+        (Beckmann, 0.3, 0.3, false),
+        (Ggx, 0.5, 0.5, true),
+        (Ggx, 0.05, 0.05, true),
+        (Ggx, 0.1, 0.4, true),
+        (Ggx, 0.3, 0.3, false),
+        (Ggx, 0.2, 0.6, false),
+    ]
+}
+
+fn rough_conductor(k: MicrofacetType, au: f32, av: f32, vis: bool) -> Bsdf {
+    Bsdf::RoughConductor(
+        RoughConductor::new(
+            Conductor::metal(GOLD_ETA, GOLD_K),
+            k,
+            Roughness::anisotropic(au, av),
+        )
+        .with_sample_visible(vis),
+    )
+}
+
+fn rough_dielectric(k: MicrofacetType, au: f32, av: f32, vis: bool, int_ior: f32) -> Bsdf {
+    Bsdf::RoughDielectric(
+        RoughDielectric::new(int_ior, 1.0, k, Roughness::anisotropic(au, av))
+            .with_sample_visible(vis),
+    )
+}
+
+fn rough_plastic(k: MicrofacetType, alpha: f32, vis: bool) -> Bsdf {
+    Bsdf::RoughPlastic(
+        RoughPlastic::new(
+            PLASTIC_INT_IOR,
+            PLASTIC_EXT_IOR,
+            k,
+            alpha,
+            Texture::Constant(Color::new(0.6, 0.3, 0.1)),
+        )
+        .with_sample_visible(vis),
+    )
+}
+
+fn plastic(nonlinear: bool) -> Bsdf {
+    Bsdf::Plastic(
+        Plastic::new(
+            PLASTIC_INT_IOR,
+            PLASTIC_EXT_IOR,
+            Texture::Constant(Color::new(0.6, 0.3, 0.1)),
+        )
+        .with_nonlinear(nonlinear),
+    )
+}
+
+/// Every (name, BSDF, wo) the χ² and weight tests run: each new BSDF over the distributions, three
+/// incident angles (near-normal, oblique, grazing), η > 1 (from outside) and η < 1 (from inside).
+fn cases() -> Vec<(String, Bsdf, Vec3)> {
+    let mut v = Vec::new();
+    let angles = [5.0, 50.0, 85.0];
+    for (k, au, av, vis) in distributions() {
+        for &t in &angles {
+            let wo = dir(t, 0.7);
+            let tag = format!("{k:?} α=({au},{av}) visible={vis} θo={t}");
+            v.push((
+                format!("roughconductor {tag}"),
+                rough_conductor(k, au, av, vis),
+                wo,
+            ));
+        }
+    }
+    // The dielectric from outside (η1 = 1 < η2 = 1.5) and from inside (η1 = 1.5 > η2 = 1).
+    for (k, au, av, vis) in distributions() {
+        if au != av && k == Beckmann {
+            continue;
+        }
+        for &t in &angles {
+            for below in [false, true] {
+                let mut wo = dir(t, 0.7);
+                if below {
+                    wo.z = -wo.z;
+                }
+                let tag = format!("{k:?} α=({au},{av}) visible={vis} θo={t} inside={below}");
+                v.push((
+                    format!("roughdielectric {tag}"),
+                    rough_dielectric(k, au, av, vis, 1.5),
+                    wo,
+                ));
+            }
+        }
+    }
+    for (k, a, vis) in [(Beckmann, 0.3, true), (Ggx, 0.05, true), (Ggx, 0.5, false)] {
+        let bsdf = rough_plastic(k, a, vis);
+        for &t in &angles {
+            v.push((
+                format!("roughplastic {k:?} α={a} visible={vis} θo={t}"),
+                bsdf.clone(),
+                dir(t, 0.7),
+            ));
+        }
+    }
+    for nonlinear in [false, true] {
+        for t in [30.0, 80.0] {
+            v.push((
+                format!("plastic nonlinear={nonlinear} θo={t}"),
+                plastic(nonlinear),
+                dir(t, 0.7),
+            ));
+        }
+    }
+    v
+}
+
+// --- χ² machinery ------------------------------------------------------------------------------
+
+const N_THETA: usize = 64;
+const N_PHI: usize = 128;
+/// Gauss–Legendre nodes per axis of each (sub)cell when integrating the pdf: an open rule, so a pdf
+/// that jumps at a bin edge (the horizon) is never evaluated on the edge.
+const GL: usize = 3;
+/// Absolute tolerance per cell of the adaptive pdf integration (0.1 sample at 10⁶ samples).
+const CELL_TOL: f64 = 1e-7;
+
+/// Gauss–Legendre nodes and weights on [0, 1] (Newton on Pₙ).
+fn gauss_legendre_01(n: usize) -> Vec<(f64, f64)> {
+    (0..n)
+        .map(|i| {
+            let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            let mut dp = 1.0;
+            for _ in 0..100 {
+                let (mut p0, mut p1) = (1.0f64, x);
+                for k in 2..=n {
+                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                    p0 = p1;
+                    p1 = p2;
+                }
+                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+                let dx = p1 / dp;
+                x -= dx;
+                if dx.abs() < 1e-15 {
+                    break;
+                }
+            }
+            (0.5 * (x + 1.0), 1.0 / ((1.0 - x * x) * dp * dp))
+        })
+        .collect()
+}
+
+fn bin_of(w: Vec3) -> Option<usize> {
+    let theta = f64::from(w.z.clamp(-1.0, 1.0)).acos();
+    let mut phi = f64::from(w.y).atan2(f64::from(w.x));
+    if phi < 0.0 {
+        phi += 2.0 * PI;
+    }
+    let i = ((theta / PI * N_THETA as f64) as usize).min(N_THETA - 1);
+    let j = ((phi / (2.0 * PI) * N_PHI as f64) as usize).min(N_PHI - 1);
+    w.is_finite().then_some(i * N_PHI + j)
+}
+
+/// ∫ pdf · sin θ over the cell [t0, t1] × [p0, p1] by Gauss–Legendre.
+fn cell(f: &dyn Fn(f64, f64) -> f64, nodes: &[(f64, f64)], t: [f64; 2], p: [f64; 2]) -> f64 {
+    let mut s = 0.0;
+    for &(x, wx) in nodes {
+        let theta = t[0] + x * (t[1] - t[0]);
+        for &(y, wy) in nodes {
+            s += wx * wy * f(theta, p[0] + y * (p[1] - p[0]));
+        }
+    }
+    s * (t[1] - t[0]) * (p[1] - p[0])
+}
+
+/// Adaptive: a cell is split in four until the split changes its integral by less than
+/// [`CELL_TOL`] (peaks narrower than a bin, such as a near-smooth lobe at grazing incidence).
+fn adaptive(
+    f: &dyn Fn(f64, f64) -> f64,
+    nodes: &[(f64, f64)],
+    t: [f64; 2],
+    p: [f64; 2],
+    whole: f64,
+    depth: u32,
+) -> f64 {
+    let (tm, pm) = (0.5 * (t[0] + t[1]), 0.5 * (p[0] + p[1]));
+    let quads = [
+        ([t[0], tm], [p[0], pm]),
+        ([tm, t[1]], [p[0], pm]),
+        ([t[0], tm], [pm, p[1]]),
+        ([tm, t[1]], [pm, p[1]]),
+    ];
+    let parts = quads.map(|(tt, pp)| cell(f, nodes, tt, pp));
+    let sum: f64 = parts.iter().sum();
+    if (sum - whole).abs() <= CELL_TOL || depth >= 9 {
+        return sum;
+    }
+    quads
+        .iter()
+        .zip(parts)
+        .map(|(&(tt, pp), w)| adaptive(f, nodes, tt, pp, w, depth + 1))
+        .sum()
+}
+
+/// ∫ pdf over each (θ, φ) bin, adaptively.
+fn integrate_pdf(bsdf: &Bsdf, ctx: &BsdfContext, h: &LocalHit) -> Vec<f64> {
+    let (dt, dp) = (PI / N_THETA as f64, 2.0 * PI / N_PHI as f64);
+    let nodes = gauss_legendre_01(GL);
+    let f = |theta: f64, phi: f64| {
+        let (st, ct) = theta.sin_cos();
+        let w = Vec3::new((st * phi.cos()) as f32, (st * phi.sin()) as f32, ct as f32);
+        f64::from(bsdf.pdf(ctx, h, w)) * st
+    };
+    let mut out = vec![0.0f64; N_THETA * N_PHI];
+    for bi in 0..N_THETA {
+        for bj in 0..N_PHI {
+            let t = [bi as f64 * dt, (bi + 1) as f64 * dt];
+            let p = [bj as f64 * dp, (bj + 1) as f64 * dp];
+            let whole = cell(&f, &nodes, t, p);
+            out[bi * N_PHI + bj] = adaptive(&f, &nodes, t, p, whole, 0);
+        }
+    }
+    out
+}
+
+/// ln Γ(x) (Lanczos, g = 7).
+fn ln_gamma(x: f64) -> f64 {
+    const C: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    let x = x - 1.0;
+    let mut a = C[0];
+    let t = x + 7.5;
+    for (i, &c) in C.iter().enumerate().skip(1) {
+        a += c / (x + i as f64);
+    }
+    0.5 * (2.0 * PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
+}
+
+/// The regularised upper incomplete gamma Q(a, x): the χ² survival function at 2x with 2a dof.
+fn gamma_q(a: f64, x: f64) -> f64 {
+    if x <= 0.0 {
+        return 1.0;
+    }
+    let ln_pre = -x + a * x.ln() - ln_gamma(a);
+    if x < a + 1.0 {
+        let (mut sum, mut term, mut ap) = (1.0 / a, 1.0 / a, a);
+        for _ in 0..100_000 {
+            ap += 1.0;
+            term *= x / ap;
+            sum += term;
+            if term.abs() < sum.abs() * 1e-15 {
+                break;
+            }
+        }
+        1.0 - sum * ln_pre.exp()
+    } else {
+        // Lentz's continued fraction.
+        let tiny = 1e-300;
+        let mut b = x + 1.0 - a;
+        let mut c = 1.0 / tiny;
+        let mut d = 1.0 / b;
+        let mut h = d;
+        for i in 1..100_000 {
+            let an = -(i as f64) * (i as f64 - a);
+            b += 2.0;
+            d = an * d + b;
+            if d.abs() < tiny {
+                d = tiny;
+            }
+            c = b + an / c;
+            if c.abs() < tiny {
+                c = tiny;
+            }
+            d = 1.0 / d;
+            let del = d * c;
+            h *= del;
+            if (del - 1.0).abs() < 1e-15 {
+                break;
+            }
+        }
+        ln_pre.exp() * h
+    }
+}
+
+struct Chi2 {
+    p_value: f64,
+    /// ∫ pdf over the sphere.
+    pdf_integral: f64,
+    /// The fraction of samples `sample` returned from a smooth lobe.
+    smooth_fraction: f64,
+    /// The fraction returned from a delta lobe (plastic's coating).
+    delta_fraction: f64,
+    dof: usize,
+}
+
+fn chi2(bsdf: &Bsdf, wo: Vec3, n: usize, seed: u64) -> Chi2 {
+    let ctx = BsdfContext::default();
+    let h = hit(wo);
+    let expected: Vec<f64> = integrate_pdf(bsdf, &ctx, &h)
+        .into_iter()
+        .map(|p| p * n as f64)
+        .collect();
+    let mut observed = vec![0.0f64; N_THETA * N_PHI];
+    let mut rng = Pcg32::new(seed, 0x5eed);
+    let (mut smooth, mut delta) = (0usize, 0usize);
+    for _ in 0..n {
+        let u1 = rng.next_f32();
+        let u = u2(&mut rng);
+        if let Some(s) = bsdf.sample(&ctx, &h, u1, u) {
+            if s.is_delta() {
+                delta += 1;
+            } else if let Some(b) = bin_of(s.wi) {
+                smooth += 1;
+                observed[b] += 1.0;
+            }
+        }
+    }
+    // Pool the bins expecting fewer than 5 samples into one.
+    let (mut stat, mut kept) = (0.0f64, 0usize);
+    let (mut pool_o, mut pool_e) = (0.0f64, 0.0f64);
+    for (o, e) in observed.iter().zip(&expected) {
+        if *e < 5.0 {
+            pool_o += o;
+            pool_e += e;
+        } else {
+            stat += (o - e).powi(2) / e;
+            kept += 1;
+        }
+    }
+    if pool_e >= 5.0 {
+        stat += (pool_o - pool_e).powi(2) / pool_e;
+        kept += 1;
+    } else if pool_o > 0.0 {
+        // Samples where the pdf says there should be (almost) none.
+        stat += (pool_o - pool_e).powi(2) / pool_e.max(1.0);
+        kept += 1;
+    }
+    let dof = kept.saturating_sub(1).max(1);
+    Chi2 {
+        p_value: gamma_q(dof as f64 / 2.0, stat / 2.0),
+        pdf_integral: expected.iter().sum::<f64>() / n as f64,
+        smooth_fraction: smooth as f64 / n as f64,
+        delta_fraction: delta as f64 / n as f64,
+        dof,
+    }
+}
+
+/// χ² goodness of fit of `sample` against `pdf` for every case, at significance 1 % overall
+/// (Šidák-corrected per case); and ∫ pdf ≤ 1, equal to the fraction of samples `sample` returns.
+#[test]
+fn chi2_sample_matches_pdf() {
+    let cases = cases();
+    let alpha = 1.0 - (1.0 - 0.01f64).powf(1.0 / cases.len() as f64);
+    let results: Vec<(String, Chi2)> = std::thread::scope(|s| {
+        let chunks: Vec<_> = cases
+            .chunks(cases.len().div_ceil(2))
+            .map(|chunk| {
+                s.spawn(move || {
+                    chunk
+                        .iter()
+                        .enumerate()
+                        .map(|(i, (name, bsdf, wo))| {
+                            (name.clone(), chi2(bsdf, *wo, 1_000_000, 17 + i as u64))
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        chunks.into_iter().flat_map(|c| c.join().unwrap()).collect()
+    });
+    let mut failures = Vec::new();
+    for (name, r) in &results {
+        let tol = if name.contains("Beckmann") {
+            4e-3
+        } else {
+            1e-3
+        };
+        if r.p_value < alpha {
+            failures.push(format!(
+                "{name}: p = {:.3e} < {alpha:.3e} (dof {})",
+                r.p_value, r.dof
+            ));
+        }
+        // Beckmann's G1 is Walter's rational fit (< 0.35 % off), so its visible pdf may overshoot.
+        if r.pdf_integral > 1.0 + tol {
+            failures.push(format!("{name}: ∫pdf = {}", r.pdf_integral));
+        }
+        // Whatever `sample` returns is covered by the pdf, and nothing else.
+        if (r.pdf_integral - r.smooth_fraction).abs() > tol + 2e-3 {
+            failures.push(format!(
+                "{name}: ∫pdf = {} but {} of the samples are smooth",
+                r.pdf_integral, r.smooth_fraction
+            ));
+        }
+        if r.delta_fraction > 0.0 && (r.pdf_integral + r.delta_fraction - 1.0).abs() > 3e-3 {
+            failures.push(format!(
+                "{name}: ∫pdf = {} with {} delta samples",
+                r.pdf_integral, r.delta_fraction
+            ));
+        }
+    }
+    // Where nothing leaks below the horizon (near-normal incidence, small α), ∫ pdf = 1.
+    for (name, r) in &results {
+        if name.contains("α=(0.05,0.05)") && name.contains("θo=5") {
+            assert!(
+                (r.pdf_integral - 1.0).abs() < 5e-3,
+                "{name}: ∫pdf = {}",
+                r.pdf_integral
+            );
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// `sample`'s weight is eval / pdf (eval includes |cos θi|) and its pdf is `pdf`.
+#[test]
+fn sample_weight_is_eval_over_pdf() {
+    let ctx = BsdfContext::default();
+    let mut bad = Vec::new();
+    let mut checked = 0usize;
+    for (name, bsdf, wo) in cases() {
+        let h = hit(wo);
+        let mut rng = Pcg32::new(99, 1);
+        let mut worst = 0.0f32;
+        for _ in 0..20_000 {
+            let Some(s) = bsdf.sample(&ctx, &h, rng.next_f32(), u2(&mut rng)) else {
+                continue;
+            };
+            assert!(
+                s.weight.is_finite() && s.pdf.is_finite() && s.pdf > 0.0,
+                "{name}: {s:?}"
+            );
+            if s.is_delta() {
+                continue;
+            }
+            let f = bsdf.eval(&ctx, &h, s.wi);
+            let p = bsdf.pdf(&ctx, &h, s.wi);
+            let rel = |a: f32, b: f32| (a - b).abs() / a.abs().max(b.abs()).max(1e-6);
+            let e = rel(p, s.pdf).max(
+                (0..3)
+                    .map(|c| rel(f[c] / p, s.weight[c]))
+                    .fold(0.0, f32::max),
+            );
+            worst = worst.max(e);
+            checked += 1;
+        }
+        if worst > 2e-3 {
+            bad.push(format!("{name}: worst relative mismatch {worst}"));
+        }
+    }
+    assert!(checked > 500_000, "only {checked} smooth samples");
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// Reciprocity: f(wo, wi) = f(wi, wo) for reflection; across a rough dielectric the radiance BSDF
+/// obeys f(wo→wi) η2² = f(wi→wo) η1², and the importance BSDF is the radiance one's adjoint.
+#[test]
+fn reciprocity() {
+    let rad = BsdfContext::default();
+    let imp = BsdfContext {
+        mode: TransportMode::Importance,
+        lobes: BsdfFlags::ALL,
+    };
+    let mut rng = Pcg32::new(5, 5);
+    let mut reflectors: Vec<(String, Bsdf)> = Vec::new();
+    for (k, au, av, vis) in distributions() {
+        reflectors.push((
+            format!("conductor {k:?} {au} {av}"),
+            rough_conductor(k, au, av, vis),
+        ));
+        reflectors.push((
+            format!("dielectric {k:?} {au} {av}"),
+            rough_dielectric(k, au, av, vis, 1.5),
+        ));
+    }
+    reflectors.push(("roughplastic".into(), rough_plastic(Ggx, 0.2, true)));
+    reflectors.push(("plastic".into(), plastic(true)));
+    let rel = |a: f32, b: f32| (a - b).abs() / a.abs().max(b.abs()).max(1e-12);
+    let mut nonzero = 0;
+    for (name, bsdf) in &reflectors {
+        for _ in 0..2000 {
+            let mut wo = rng.unit_vector();
+            let mut wi = rng.unit_vector();
+            wo.z = wo.z.abs().max(0.02);
+            wi.z = wi.z.abs().max(0.02);
+            let (wo, wi) = (wo.normalize(), wi.normalize());
+            for below in [false, true] {
+                let (a, b) = if below {
+                    (Vec3::new(wo.x, wo.y, -wo.z), Vec3::new(wi.x, wi.y, -wi.z))
+                } else {
+                    (wo, wi)
+                };
+                let f = bsdf.eval(&rad, &hit(a), b) / b.z.abs();
+                let g = bsdf.eval(&rad, &hit(b), a) / a.z.abs();
+                if f.max_element() > 1e-4 {
+                    nonzero += 1;
+                }
+                for c in 0..3 {
+                    assert!(
+                        rel(f[c], g[c]) < 2e-3 || (f[c] - g[c]).abs() < 1e-6,
+                        "{name} below={below}: f(wo={a}, wi={b}) = {f} but f(wi, wo) = {g}"
+                    );
+                }
+            }
+        }
+    }
+    assert!(nonzero > 20_000, "only {nonzero} non-zero reflection pairs");
+    // Transmission: wo outside (η_ext = 1), wi inside (η_int = 1.5).
+    let mut transmitting = 0;
+    for model in [FresnelModel::Exact, FresnelModel::Schlick2] {
+        for (k, au, av, vis) in distributions() {
+            let d = RoughDielectric::new(1.5, 1.0, k, Roughness::anisotropic(au, av))
+                .with_sample_visible(vis)
+                .with_fresnel(model);
+            let bsdf = Bsdf::RoughDielectric(d);
+            for _ in 0..1000 {
+                let mut wo = rng.unit_vector();
+                let mut wi = rng.unit_vector();
+                wo.z = wo.z.abs().max(0.02);
+                wi.z = -wi.z.abs().max(0.02);
+                let (wo, wi) = (wo.normalize(), wi.normalize());
+                // Near-tangent to the facet, light from inside meets it at the critical angle,
+                // where R changes infinitely fast (optics.md): f32 cannot resolve 1 − R there.
+                let m = (wo + wi * 1.5).normalize();
+                if wo.dot(m).abs() < 0.02 {
+                    continue;
+                }
+                let f = bsdf.eval(&rad, &hit(wo), wi) / wi.z.abs();
+                let g = bsdf.eval(&rad, &hit(wi), wo) / wo.z.abs();
+                let fi = bsdf.eval(&imp, &hit(wo), wi) / wi.z.abs();
+                if f.x > 1e-4 {
+                    transmitting += 1;
+                }
+                let name = format!("{model} {k:?} {au} {av}");
+                assert!(
+                    rel(f.x * 1.5 * 1.5, g.x) < 3e-3 || (f.x * 2.25 - g.x).abs() < 1e-6,
+                    "{name}: f(wo={wo}, wi={wi}) = {f}, f(wi, wo) = {g}: not (η1/η2)² apart"
+                );
+                assert!(
+                    rel(fi.x, g.x) < 3e-3 || (fi.x - g.x).abs() < 1e-6,
+                    "{name}: importance {fi} is not the adjoint of radiance {g}"
+                );
+            }
+        }
+    }
+    assert!(
+        transmitting > 5_000,
+        "only {transmitting} transmitting pairs"
+    );
+}
+
+// --- Energy against Walter et al.'s formulas in f64 -------------------------------------------
+
+/// Smith G1 for an isotropic α (Walter et al. (27) Beckmann's rational fit, (34) GGX), with the
+/// sign conditions of (7).
+fn walter_g1(kind: MicrofacetType, alpha: f64, v: [f64; 3], m: [f64; 3]) -> f64 {
+    let vm = v[0] * m[0] + v[1] * m[1] + v[2] * m[2];
+    if vm * v[2] <= 0.0 {
+        return 0.0;
+    }
+    let tan2 = (1.0 - v[2] * v[2]).max(0.0) / (v[2] * v[2]);
+    if tan2 == 0.0 {
+        return 1.0;
+    }
+    match kind {
+        Beckmann => {
+            let a = 1.0 / (alpha * tan2.sqrt());
+            if a >= 1.6 {
+                1.0
+            } else {
+                (3.535 * a + 2.181 * a * a) / (1.0 + 2.276 * a + 2.577 * a * a)
+            }
+        }
+        Ggx => 2.0 / (1.0 + (1.0 + alpha * alpha * tan2).sqrt()),
+    }
+}
+
+/// The directional albedo ∫ f |cos θi| dωi of a rough boundary at cos θo, split into reflection and
+/// transmission, by quadrature over the microfacet normals. With dωi/dωm = 4|o·m| (Walter (14)) and
+/// (η1 o·m + η2 i·m)²/(η2² |i·m|) (17), (20) and (21) become
+/// ∫ D(m) (o·m) / cos θo · {F G(o, r, m), (1 − F) G(o, t, m)} dωm, with D cos θm dωm = du1 du2
+/// under the CDF inversions (28) and (35). `fresnel = None` is a perfect mirror (F = 1).
+fn walter_albedo(
+    kind: MicrofacetType,
+    alpha: f64,
+    cos_o: f64,
+    etas: Option<(f64, f64)>,
+) -> (f64, f64) {
+    let o = [(1.0 - cos_o * cos_o).sqrt(), 0.0, cos_o];
+    let (n1, n2) = (1200, 600);
+    let (mut r_sum, mut t_sum) = (0.0, 0.0);
+    for a in 0..n1 {
+        let u = (a as f64 + 0.5) / n1 as f64;
+        let tan2 = match kind {
+            Beckmann => -alpha * alpha * (1.0 - u).ln(),
+            Ggx => alpha * alpha * u / (1.0 - u),
+        };
+        let cm = 1.0 / (1.0 + tan2).sqrt();
+        let sm = (1.0 - cm * cm).sqrt();
+        for b in 0..n2 {
+            let phi = (b as f64 + 0.5) / n2 as f64 * 2.0 * PI;
+            let m = [sm * phi.cos(), sm * phi.sin(), cm];
+            let om = o[0] * m[0] + o[1] * m[1] + o[2] * m[2];
+            if om <= 0.0 {
+                continue;
+            }
+            let g_o = walter_g1(kind, alpha, o, m);
+            let w = om / (cos_o * cm);
+            // Reflection about m (13).
+            let r = [
+                2.0 * om * m[0] - o[0],
+                2.0 * om * m[1] - o[1],
+                2.0 * om * m[2] - o[2],
+            ];
+            let (f, t) = match etas {
+                None => (1.0, None),
+                Some((e1, e2)) => {
+                    let it = Interface::new(om, e1, e2);
+                    let f = if it.tir { 1.0 } else { it.reflectance() };
+                    // Refraction about m (22), with i = −o.
+                    let e = e1 / e2;
+                    let k = e * om - it.cos_theta_t;
+                    let t = [
+                        -e * o[0] + k * m[0],
+                        -e * o[1] + k * m[1],
+                        -e * o[2] + k * m[2],
+                    ];
+                    (f, (!it.tir).then_some(t))
+                }
+            };
+            r_sum += w * f * g_o * walter_g1(kind, alpha, r, m);
+            if let Some(t) = t {
+                t_sum += w * (1.0 - f) * g_o * walter_g1(kind, alpha, t, m);
+            }
+        }
+    }
+    let scale = 1.0 / (n1 * n2) as f64;
+    (r_sum * scale, t_sum * scale)
+}
+
+/// Monte Carlo albedo of `sample` per lobe (reflection, transmission) with standard errors.
+fn sampled_albedo(bsdf: &Bsdf, ctx: &BsdfContext, wo: Vec3, n: usize) -> [(f64, f64); 2] {
+    let h = hit(wo);
+    let mut rng = Pcg32::new(2024, 3);
+    let mut acc = [(0.0f64, 0.0f64); 2];
+    for _ in 0..n {
+        if let Some(s) = bsdf.sample(ctx, &h, rng.next_f32(), u2(&mut rng)) {
+            let k = usize::from(s.lobe.intersects(BsdfFlags::TRANSMISSION));
+            let w = f64::from(s.weight.x);
+            acc[k].0 += w;
+            acc[k].1 += w * w;
+        }
+    }
+    acc.map(|(s, s2)| {
+        let mean = s / n as f64;
+        let var = (s2 / n as f64 - mean * mean).max(0.0);
+        (mean, (var / n as f64).sqrt())
+    })
+}
+
+/// The albedo of `roughconductor` with a perfect mirror's Fresnel, and of `roughdielectric` at
+/// η = 1.5 (reflection and transmission, importance transport so without the (η1/η2)² factor),
+/// from outside and inside, against [`walter_albedo`].
+#[test]
+fn albedo_matches_walter_quadrature() {
+    let imp = BsdfContext {
+        mode: TransportMode::Importance,
+        lobes: BsdfFlags::ALL,
+    };
+    let n = 200_000;
+    let mut failures = Vec::new();
+    for kind in [Beckmann, Ggx] {
+        for alpha in [0.1f32, 0.3, 0.7] {
+            for theta in [0.0f64, 30.0, 60.0, 80.0] {
+                let wo = dir(theta, 0.0);
+                let cos_o = theta.to_radians().cos();
+                let mirror = Bsdf::RoughConductor(RoughConductor::new(
+                    Conductor::mirror(),
+                    kind,
+                    Roughness::isotropic(alpha),
+                ));
+                let [(r, sr), _] = sampled_albedo(&mirror, &imp, wo, n);
+                let (rr, _) = walter_albedo(kind, f64::from(alpha), cos_o, None);
+                if (r - rr).abs() > 4.0 * sr + 2e-3 {
+                    failures.push(format!(
+                        "mirror {kind:?} α={alpha} θ={theta}: sampled {r:.5} ± {sr:.5}, Walter {rr:.5}"
+                    ));
+                }
+                let glass = rough_dielectric(kind, alpha, alpha, true, 1.5);
+                for inside in [false, true] {
+                    let (w, etas) = if inside {
+                        (Vec3::new(wo.x, wo.y, -wo.z), (1.5, 1.0))
+                    } else {
+                        (wo, (1.0, 1.5))
+                    };
+                    let [(r, sr), (t, st)] = sampled_albedo(&glass, &imp, w, n);
+                    let (rr, tt) = walter_albedo(kind, f64::from(alpha), cos_o, Some(etas));
+                    if (r - rr).abs() > 4.0 * sr + 2e-3 || (t - tt).abs() > 4.0 * st + 2e-3 {
+                        failures.push(format!(
+                            "glass {kind:?} α={alpha} θ={theta} inside={inside}: sampled R {r:.5} \
+                             T {t:.5}, Walter R {rr:.5} T {tt:.5}"
+                        ));
+                    }
+                    // Under radiance transport the transmitted part carries (η1/η2)² more.
+                    if !inside && theta == 30.0 {
+                        let [_, (tr, str_)] = sampled_albedo(&glass, &BsdfContext::default(), w, n);
+                        let want = tt / 2.25;
+                        assert!(
+                            (tr - want).abs() < 4.0 * str_ + 2e-3,
+                            "radiance T {tr} vs (η1/η2)² T = {want}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+// --- α → 0: renders converge to the smooth BSDFs ---------------------------------------------
+
+fn settings(spp: u32) -> RenderSettings {
+    RenderSettings {
+        spp,
+        seed: 11,
+        filter: Filter::Box { radius: 0.5 },
+        progress: false,
+        ..RenderSettings::default()
+    }
+}
+
+fn mean_image(scene: &Scene, spp: u32) -> Color {
+    let (film, stats) = RenderJob::with_settings(scene, settings(spp))
+        .run()
+        .expect("render");
+    assert_eq!(stats.nonfinite, 0, "non-finite samples");
+    let px = film.to_rgb();
+    px.iter().copied().sum::<Color>() / px.len() as f32
+}
+
+fn rect(c: Vec3, n: Vec3, s: f32) -> Shape {
+    Shape::rectangle(Affine3A::from_scale_rotation_translation(
+        Vec3::new(s, s, 1.0),
+        Quat::from_rotation_arc(Vec3::Z, n),
+        c,
+    ))
+    .unwrap()
+}
+
+fn camera(origin: Vec3, target: Vec3, fov: f32, res: u32) -> Camera {
+    Camera::perspective(
+        Camera::look_at(origin, target, Vec3::Y).unwrap(),
+        fov,
+        FovAxis::X,
+        res,
+        res,
+    )
+    .unwrap()
+}
+
+/// The glass-sphere example: a glass sphere on a checkerboard under an area light and a sky.
+fn glass_sphere(glass: Bsdf) -> Scene {
+    let mut b = SceneBuilder::new("glass sphere");
+    let checks = b
+        .material(Bsdf::Diffuse(Diffuse {
+            reflectance: Texture::Checkerboard {
+                color0: Color::new(0.8, 0.8, 0.78),
+                color1: Color::new(0.1, 0.12, 0.2),
+                to_uv: glam::Affine2::from_scale(Vec2::splat(8.0)),
+            },
+        }))
+        .unwrap();
+    b.shape(rect(Vec3::ZERO, Vec3::Y, 4.0), checks).unwrap();
+    let g = b.material(glass).unwrap();
+    b.shape(Shape::sphere(Vec3::new(0.0, 0.8, 0.0), 0.8).unwrap(), g)
+        .unwrap();
+    let black = b
+        .material(Bsdf::Diffuse(Diffuse::new(Color::ZERO)))
+        .unwrap();
+    b.emitter(
+        rect(Vec3::new(1.0, 5.0, 1.0), -Vec3::Y, 1.2),
+        black,
+        Color::new(12.0, 11.5, 10.5),
+    )
+    .unwrap();
+    b.light(Light::Constant {
+        radiance: Color::new(0.25, 0.3, 0.4),
+    })
+    .unwrap();
+    b.camera(camera(
+        Vec3::new(0.0, 2.4, 5.2),
+        Vec3::new(0.0, 0.7, 0.0),
+        38.0,
+        40,
+    ));
+    b.integrator(Integrator::Path {
+        max_depth: 16,
+        rr_depth: 5,
+        hide_emitters: false,
+    });
+    b.build().unwrap()
+}
+
+/// The mirror example: a box room with a mirror sphere and a gold sphere under a ceiling light.
+fn mirror_room(mirror: Bsdf, gold: Bsdf) -> Scene {
+    let mut b = SceneBuilder::new("mirror room");
+    let white = b
+        .material(Bsdf::Diffuse(Diffuse::new(Color::splat(0.73))))
+        .unwrap();
+    let red = b
+        .material(Bsdf::Diffuse(Diffuse::new(Color::new(0.63, 0.065, 0.05))))
+        .unwrap();
+    let green = b
+        .material(Bsdf::Diffuse(Diffuse::new(Color::new(0.14, 0.45, 0.091))))
+        .unwrap();
+    b.shape(rect(Vec3::ZERO, Vec3::Y, 1.0), white).unwrap();
+    b.shape(rect(Vec3::new(0.0, 2.0, 0.0), -Vec3::Y, 1.0), white)
+        .unwrap();
+    b.shape(rect(Vec3::new(0.0, 1.0, -1.0), Vec3::Z, 1.0), white)
+        .unwrap();
+    b.shape(rect(Vec3::new(-1.0, 1.0, 0.0), Vec3::X, 1.0), red)
+        .unwrap();
+    b.shape(rect(Vec3::new(1.0, 1.0, 0.0), -Vec3::X, 1.0), green)
+        .unwrap();
+    let black = b
+        .material(Bsdf::Diffuse(Diffuse::new(Color::ZERO)))
+        .unwrap();
+    b.emitter(
+        rect(Vec3::new(0.0, 1.99, 0.0), -Vec3::Y, 0.35),
+        black,
+        Color::new(17.0, 12.0, 4.0),
+    )
+    .unwrap();
+    let m = b.material(mirror).unwrap();
+    b.shape(Shape::sphere(Vec3::new(-0.5, 0.35, -0.2), 0.35).unwrap(), m)
+        .unwrap();
+    let g = b.material(gold).unwrap();
+    b.shape(Shape::sphere(Vec3::new(0.5, 0.3, 0.2), 0.3).unwrap(), g)
+        .unwrap();
+    b.camera(camera(
+        Vec3::new(0.0, 1.0, 3.9),
+        Vec3::new(0.0, 0.9, 0.0),
+        40.0,
+        40,
+    ));
+    b.integrator(Integrator::Path {
+        max_depth: 12,
+        rr_depth: 5,
+        hide_emitters: false,
+    });
+    b.build().unwrap()
+}
+
+fn assert_close(name: &str, got: Color, want: Color, tol: f32) {
+    for c in 0..3 {
+        let r = got[c] / want[c] - 1.0;
+        assert!(
+            r.abs() <= tol,
+            "{name}: mean {got} vs smooth {want} (channel {c} off by {:.3} %)",
+            100.0 * r
+        );
+    }
+}
+
+/// As α → 0 (1e-3, 1e-4) the rough glass sphere and the rough mirror room render like the smooth
+/// ones: image means within 0.5 %.
+#[test]
+fn near_smooth_renders_converge_to_smooth() {
+    let spp = 64;
+    let smooth = mean_image(
+        &glass_sphere(Bsdf::Dielectric(Dielectric::new(1.5, 1.0))),
+        spp,
+    );
+    for kind in [Ggx, Beckmann] {
+        for alpha in [1e-3, 1e-4] {
+            let rough = Bsdf::RoughDielectric(RoughDielectric::new(
+                1.5,
+                1.0,
+                kind,
+                Roughness::isotropic(alpha),
+            ));
+            let got = mean_image(&glass_sphere(rough), spp);
+            assert_close(
+                &format!("glass sphere {kind:?} α={alpha}"),
+                got,
+                smooth,
+                5e-3,
+            );
+        }
+    }
+    let gold = Conductor::metal(GOLD_ETA, GOLD_K);
+    let smooth = mean_image(
+        &mirror_room(
+            Bsdf::Conductor(Conductor::mirror()),
+            Bsdf::Conductor(gold.clone()),
+        ),
+        spp,
+    );
+    for kind in [Ggx, Beckmann] {
+        for alpha in [1e-3, 1e-4] {
+            let rough = |c: Conductor| {
+                Bsdf::RoughConductor(RoughConductor::new(c, kind, Roughness::isotropic(alpha)))
+            };
+            let got = mean_image(
+                &mirror_room(rough(Conductor::mirror()), rough(gold.clone())),
+                spp,
+            );
+            assert_close(
+                &format!("mirror room {kind:?} α={alpha}"),
+                got,
+                smooth,
+                5e-3,
+            );
+        }
+    }
+}
+
+/// Mitsuba rejects rough boundaries without an index step; the builder does too.
+#[test]
+fn equal_indices_are_rejected() {
+    let mut b = SceneBuilder::new("x");
+    let r = b.material(Bsdf::RoughDielectric(RoughDielectric::new(
+        1.3,
+        1.3,
+        Ggx,
+        Roughness::isotropic(0.1),
+    )));
+    assert!(r.is_err());
+    let r = b.material(Bsdf::RoughDielectric(RoughDielectric::new(
+        1.3,
+        1.0,
+        Ggx,
+        Roughness::isotropic(f32::NAN),
+    )));
+    assert!(r.is_err(), "NaN roughness accepted");
+    assert!(
+        b.material(rough_dielectric(Ggx, 0.1, 0.1, true, 1.5))
+            .is_ok()
+    );
+}
+
+#[test]
+#[ignore]
+fn debug_chi2() {
+    let bsdf = rough_conductor(Ggx, 0.05, 0.05, true);
+    let wo = dir(85.0, 0.7);
+    let ctx = BsdfContext::default();
+    let h = hit(wo);
+    let n = 1_000_000;
+    let expected: Vec<f64> = integrate_pdf(&bsdf, &ctx, &h)
+        .into_iter()
+        .map(|p| p * n as f64)
+        .collect();
+    let mut observed = vec![0.0f64; N_THETA * N_PHI];
+    let mut rng = Pcg32::new(3, 0x5eed);
+    for _ in 0..n {
+        let u1 = rng.next_f32();
+        let u = u2(&mut rng);
+        if let Some(s) = bsdf.sample(&ctx, &h, u1, u) {
+            observed[bin_of(s.wi).unwrap()] += 1.0;
+        }
+    }
+    let mut v: Vec<(f64, usize)> = observed
+        .iter()
+        .zip(&expected)
+        .enumerate()
+        .filter(|(_, (_, e))| **e > 5.0)
+        .map(|(i, (o, e))| ((o - e).powi(2) / e, i))
+        .collect();
+    let total: f64 = v.iter().map(|x| x.0).sum();
+    println!(
+        "stat {total} over {} bins; Q = {}",
+        v.len(),
+        gamma_q((v.len() - 1) as f64 / 2.0, total / 2.0)
+    );
+    println!(
+        "Q(50, 50) = {} (0.4812), Q(500, 520) = {}",
+        gamma_q(50.0, 50.0),
+        gamma_q(500.0, 520.0)
+    );
+    v.sort_by(|a, b| b.0.partial_cmp(&a.0).unwrap());
+    for (c, i) in &v[..15] {
+        println!(
+            "bin θ{} φ{}: o {} e {:.1} chi {:.1}",
+            i / N_PHI,
+            i % N_PHI,
+            observed[*i],
+            expected[*i],
+            c
+        );
+    }
+    let by_theta: Vec<(f64, f64)> = (0..N_THETA)
+        .map(|t| {
+            (
+                (0..N_PHI).map(|p| observed[t * N_PHI + p]).sum(),
+                (0..N_PHI).map(|p| expected[t * N_PHI + p]).sum(),
+            )
+        })
+        .collect();
+    for (t, (o, e)) in by_theta.iter().enumerate() {
+        if *e > 0.0 {
+            println!("θ{t}: o {o} e {e:.1} ratio {:.4}", o / e);
+        }
+    }
+}
