@@ -24,8 +24,7 @@ use std::f64::consts::PI;
 
 use MicrofacetType::{Beckmann, Ggx};
 
-const GOLD_ETA: Color = Color::new(0.143_119, 0.374_957, 1.442_479);
-const GOLD_K: Color = Color::new(3.983_160, 2.385_721, 1.603_215);
+use snell_render::showcase::{GOLD_ETA, GOLD_K};
 
 /// A unit direction at polar angle `theta_deg` from +z (or −z for `below`) and azimuth `phi`.
 fn dir(theta_deg: f64, phi: f64) -> Vec3 {

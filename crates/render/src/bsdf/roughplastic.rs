@@ -235,7 +235,7 @@ impl RoughPlastic {
         };
         // Both lobes' densities, as Mitsuba: the weight is eval / pdf of the mixture.
         let pdf = self.pdf(ctx, h, wi);
-        if !(pdf > 0.0) {
+        if pdf <= 0.0 || pdf.is_nan() {
             return None;
         }
         let weight = finite_or_zero(self.eval(ctx, h, wi) / pdf);
