@@ -1,7 +1,8 @@
 //! # snell-render
 //!
 //! A multithreaded ray tracer built on [`snell_optics`]: shapes and triangle meshes under a BVH, a
-//! perspective or thin-lens camera, diffuse, mirror, conductor and dielectric BSDFs, point, area,
+//! perspective or thin-lens camera, diffuse, mirror, conductor and dielectric BSDFs and their rough
+//! (microfacet: Beckmann, GGX) counterparts, smooth and rough plastic, point, area,
 //! directional and environment lights, and two integrators: `whitted` (the deterministic reflect/refract
 //! tree the paper assumes) and `path` (an unbiased path tracer with next-event estimation and MIS), both
 //! through one local-frame BSDF interface.

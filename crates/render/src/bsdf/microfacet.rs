@@ -300,7 +300,8 @@ fn beckmann_slopes_11(cos_theta_i: f64, u: Vec2) -> (f64, f64) {
         }
         let slope = erfinv(x);
         let value = 1.0 + x + INV_SQRT_PI * tan * (-slope * slope).exp() - target;
-        if value.abs() < 1e-10 {
+        // Below f32's resolution of u: further steps would not move the sample.
+        if value.abs() < 1e-8 {
             break;
         }
         if value > 0.0 {
@@ -333,7 +334,7 @@ fn erf(x: f64) -> f64 {
     y.copysign(x)
 }
 
-/// erf⁻¹(x) (Giles 2010, the single-precision branch), evaluated in f64, with two Newton steps
+/// erf⁻¹(x) (Giles 2010, the single-precision branch), evaluated in f64, with one Newton step
 /// against [`erf`] so the pair is consistent; clamped to ±6 at ±1.
 fn erfinv(x: f64) -> f64 {
     if x <= -1.0 {
@@ -367,11 +368,9 @@ fn erfinv(x: f64) -> f64 {
         2.832_976_82 + p * w
     };
     let mut y = p * x;
-    for _ in 0..2 {
-        let d = 2.0 / PI64.sqrt() * (-y * y).exp();
-        if d > 0.0 {
-            y -= (erf(y) - x) / d;
-        }
+    let d = 2.0 / PI64.sqrt() * (-y * y).exp();
+    if d > 0.0 {
+        y -= (erf(y) - x) / d;
     }
     y.clamp(-6.0, 6.0)
 }

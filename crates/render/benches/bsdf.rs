@@ -1,0 +1,129 @@
+//! Cost of one BSDF sample plus one evaluation (what a path vertex with next-event estimation pays)
+//! for each microfacet BSDF against the smooth dielectric.
+//!
+//! `cargo bench -p snell-render --bench bsdf`. Each iteration runs `sample` and `eval` (plus `pdf`
+//! for the smooth lobes, which MIS needs) on 1024 fixed (wo, u) inputs; the reported time divided
+//! by 1024 is the cost per call.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use glam::{Vec2, Vec3};
+use snell_render::Color;
+use snell_render::bsdf::{
+    Bsdf, BsdfContext, Conductor, Dielectric, LocalHit, MicrofacetType, PLASTIC_EXT_IOR,
+    PLASTIC_INT_IOR, Plastic, RoughConductor, RoughDielectric, RoughPlastic, Roughness,
+};
+use snell_render::sampling::Pcg32;
+use snell_render::showcase::{GOLD_ETA, GOLD_K};
+use snell_render::texture::Texture;
+
+const N: usize = 1024;
+
+fn inputs() -> Vec<(LocalHit, f32, Vec2, Vec3)> {
+    let mut rng = Pcg32::new(1, 2);
+    (0..N)
+        .map(|_| {
+            let mut wo = rng.unit_vector();
+            // Mostly from outside, a quarter from inside (dielectrics refract the other way).
+            if rng.next_f32() < 0.75 {
+                wo.z = wo.z.abs();
+            } else {
+                wo.z = -wo.z.abs();
+            }
+            let h = LocalHit {
+                wo: wo.normalize(),
+                ng: Vec3::Z,
+                uv: Vec2::ZERO,
+            };
+            let wi = rng.unit_vector();
+            (
+                h,
+                rng.next_f32(),
+                Vec2::new(rng.next_f32(), rng.next_f32()),
+                wi,
+            )
+        })
+        .collect()
+}
+
+fn bsdfs() -> Vec<(&'static str, Bsdf)> {
+    let diffuse = || Texture::Constant(Color::new(0.6, 0.3, 0.1));
+    let a = Roughness::isotropic(0.3);
+    vec![
+        ("dielectric", Bsdf::Dielectric(Dielectric::new(1.5, 1.0))),
+        (
+            "roughdielectric_ggx",
+            Bsdf::RoughDielectric(RoughDielectric::new(
+                1.5,
+                1.0,
+                MicrofacetType::Ggx,
+                a.clone(),
+            )),
+        ),
+        (
+            "roughdielectric_beckmann",
+            Bsdf::RoughDielectric(RoughDielectric::new(
+                1.5,
+                1.0,
+                MicrofacetType::Beckmann,
+                a.clone(),
+            )),
+        ),
+        (
+            "roughconductor_ggx",
+            Bsdf::RoughConductor(RoughConductor::new(
+                Conductor::metal(GOLD_ETA, GOLD_K),
+                MicrofacetType::Ggx,
+                a.clone(),
+            )),
+        ),
+        (
+            "roughconductor_beckmann",
+            Bsdf::RoughConductor(RoughConductor::new(
+                Conductor::metal(GOLD_ETA, GOLD_K),
+                MicrofacetType::Beckmann,
+                a,
+            )),
+        ),
+        (
+            "plastic",
+            Bsdf::Plastic(Plastic::new(PLASTIC_INT_IOR, PLASTIC_EXT_IOR, diffuse())),
+        ),
+        (
+            "roughplastic_ggx",
+            Bsdf::RoughPlastic(RoughPlastic::new(
+                PLASTIC_INT_IOR,
+                PLASTIC_EXT_IOR,
+                MicrofacetType::Ggx,
+                0.3,
+                diffuse(),
+            )),
+        ),
+    ]
+}
+
+fn bench(c: &mut Criterion) {
+    let inputs = inputs();
+    let ctx = BsdfContext::default();
+    let mut g = c.benchmark_group("bsdf_sample_eval");
+    g.throughput(Throughput::Elements(N as u64));
+    for (name, bsdf) in bsdfs() {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut acc = Color::ZERO;
+                for (h, u1, u2, wi) in &inputs {
+                    if let Some(s) = bsdf.sample(&ctx, h, *u1, *u2) {
+                        acc += s.weight;
+                    }
+                    acc += bsdf.eval(&ctx, h, *wi) * bsdf.pdf(&ctx, h, *wi);
+                }
+                black_box(acc)
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
