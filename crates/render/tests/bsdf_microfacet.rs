@@ -9,7 +9,7 @@ use snell_render::Color;
 use snell_render::bsdf::{
     Bsdf, BsdfContext, BsdfFlags, Conductor, Dielectric, Diffuse, LocalHit, MicrofacetType,
     PLASTIC_EXT_IOR, PLASTIC_INT_IOR, Plastic, RoughConductor, RoughDielectric, RoughPlastic,
-    Roughness, TransportMode,
+    Roughness, TransportMode, TwoSided,
 };
 use snell_render::camera::{Camera, FovAxis};
 use snell_render::film::Filter;
@@ -143,6 +143,30 @@ fn cases() -> Vec<(String, Bsdf, Vec3)> {
             }
         }
     }
+    // The paper's Fresnel models decide the lobe choice per facet too.
+    for model in [FresnelModel::Schlick, FresnelModel::Schlick2] {
+        for below in [false, true] {
+            let mut wo = dir(50.0, 0.7);
+            if below {
+                wo.z = -wo.z;
+            }
+            let d =
+                RoughDielectric::new(1.5, 1.0, Ggx, Roughness::isotropic(0.3)).with_fresnel(model);
+            v.push((
+                format!("roughdielectric {model} Ggx α=(0.3,0.3) θo=50 inside={below}"),
+                Bsdf::RoughDielectric(d),
+                wo,
+            ));
+        }
+    }
+    // An anisotropic conductor on the back of a twosided surface (the frame mirrored, x and y kept).
+    let mut wo = dir(50.0, 0.7);
+    wo.z = -wo.z;
+    v.push((
+        "twosided roughconductor Ggx α=(0.1,0.4) back θo=50".into(),
+        Bsdf::TwoSided(TwoSided::new(rough_conductor(Ggx, 0.1, 0.4, true))),
+        wo,
+    ));
     for (k, a, vis) in [(Beckmann, 0.3, true), (Ggx, 0.05, true), (Ggx, 0.5, false)] {
         let bsdf = rough_plastic(k, a, vis);
         for &t in &angles {
