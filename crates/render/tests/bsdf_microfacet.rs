@@ -1025,3 +1025,36 @@ fn equal_indices_are_rejected() {
             .is_ok()
     );
 }
+
+/// Every new BSDF renders finite and non-black under both integrators (Whitted evaluates the rough
+/// and diffuse lobes for direct light and follows plastic's delta coating).
+#[test]
+fn every_new_bsdf_renders_finite_under_both_integrators() {
+    let bsdfs = [
+        rough_conductor(Ggx, 0.2, 0.2, true),
+        rough_conductor(Beckmann, 0.1, 0.4, false),
+        rough_dielectric(Ggx, 0.3, 0.3, true, 1.5),
+        rough_dielectric(Beckmann, 0.3, 0.3, false, 1.33),
+        plastic(true),
+        rough_plastic(Ggx, 0.2, true),
+        Bsdf::TwoSided(TwoSided::new(rough_plastic(Beckmann, 0.3, true))),
+    ];
+    for bsdf in bsdfs {
+        for integrator in [
+            Integrator::Path {
+                max_depth: 8,
+                rr_depth: 3,
+                hide_emitters: false,
+            },
+            Integrator::Whitted { max_depth: 8 },
+        ] {
+            let mut scene = glass_sphere(bsdf.clone());
+            scene.integrator = integrator;
+            let m = mean_image(&scene, 4);
+            assert!(
+                m.min_element() > 0.0,
+                "{bsdf:?} under {integrator:?}: mean {m}"
+            );
+        }
+    }
+}
