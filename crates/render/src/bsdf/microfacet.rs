@@ -15,7 +15,6 @@
 use crate::Color;
 use crate::texture::Texture;
 use glam::{Vec2, Vec3};
-use std::f64::consts::PI as PI64;
 
 /// Which microfacet normal distribution.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -334,8 +333,9 @@ fn erf(x: f64) -> f64 {
     y.copysign(x)
 }
 
-/// erf⁻¹(x) (Giles 2010, the single-precision branch), evaluated in f64, with one Newton step
-/// against [`erf`] so the pair is consistent; clamped to ±6 at ±1.
+/// erf⁻¹(x) (Giles 2010, the single-precision branch, relative error ~1e-7), evaluated in f64;
+/// clamped to ±6 at ±1. The slope CDF below is written in x = erf(slope) and read back through this
+/// function alone, so its error only moves a sample by ~1e-7: far below a histogram's resolution.
 fn erfinv(x: f64) -> f64 {
     if x <= -1.0 {
         return -6.0;
@@ -367,23 +367,19 @@ fn erfinv(x: f64) -> f64 {
         p = 1.001_674_06 + p * w;
         2.832_976_82 + p * w
     };
-    let mut y = p * x;
-    let d = 2.0 / PI64.sqrt() * (-y * y).exp();
-    if d > 0.0 {
-        y -= (erf(y) - x) / d;
-    }
-    y.clamp(-6.0, 6.0)
+    (p * x).clamp(-6.0, 6.0)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI as PI64;
 
     #[test]
     fn erfinv_inverts_erf() {
         for i in -99..=99 {
             let x = f64::from(i) / 100.0;
-            assert!((erf(erfinv(x)) - x).abs() < 1e-8, "{x}");
+            assert!((erf(erfinv(x)) - x).abs() < 5e-7, "{x}");
         }
     }
 
