@@ -14,7 +14,9 @@ use crate::sampling::{cosine_hemisphere, cosine_hemisphere_pdf};
 use crate::texture::Texture;
 use glam::{Vec2, Vec3};
 use snell_optics::Interface;
+use std::collections::HashMap;
 use std::f32::consts::FRAC_1_PI;
+use std::sync::{Mutex, OnceLock};
 
 /// Entries of the transmittance table over cos θ ∈ [0, 1].
 const TABLE: usize = 64;
@@ -89,6 +91,26 @@ fn rough_reflectance(d: &MicrofacetDistribution, mu: f32, eta1: f32, eta2: f32) 
     (0.25 * sum) as f32
 }
 
+/// The coating's tables for (distribution, α, int_ior, ext_ior): 1 − R_rough(μ) from outside at
+/// μ = i/63, and 2 ∫ R_rough(μ) μ dμ from inside (the mean over the same μ, as Mitsuba).
+fn tables(kind: MicrofacetType, alpha: f32, int_ior: f32, ext_ior: f32) -> Tables {
+    let d = MicrofacetDistribution::new(kind, alpha, alpha, true);
+    let mut external = [1.0f32; TABLE];
+    let mut internal = 0.0f64;
+    for (i, e) in external.iter_mut().enumerate() {
+        let mu = (i as f32 / (TABLE - 1) as f32).max(1e-6);
+        *e = 1.0 - rough_reflectance(&d, mu, ext_ior, int_ior);
+        internal += f64::from(rough_reflectance(&d, mu, int_ior, ext_ior) * mu);
+    }
+    (external, (2.0 * internal / TABLE as f64) as f32)
+}
+
+/// Tables already computed in this process: a scene's rough plastics usually share α and the
+/// indices and differ in colour, and one table costs 0.1–0.6 s.
+type TableKey = (MicrofacetType, u32, u32, u32);
+type Tables = ([f32; TABLE], f32);
+static TABLES: OnceLock<Mutex<HashMap<TableKey, Tables>>> = OnceLock::new();
+
 impl RoughPlastic {
     /// A rough plastic (isotropic `alpha`, visible-normal sampling, specular tint 1, linear), with
     /// its rough-coating tables precomputed.
@@ -121,15 +143,23 @@ impl RoughPlastic {
         if !(self.int_ior > 0.0 && self.ext_ior > 0.0 && self.alpha.is_finite()) {
             return;
         }
-        let d = MicrofacetDistribution::new(self.distribution, self.alpha, self.alpha, true);
-        let mut internal = 0.0f64;
-        for i in 0..TABLE {
-            let mu = (i as f32 / (TABLE - 1) as f32).max(1e-6);
-            self.external_transmittance[i] =
-                1.0 - rough_reflectance(&d, mu, self.ext_ior, self.int_ior);
-            internal += f64::from(rough_reflectance(&d, mu, self.int_ior, self.ext_ior) * mu);
-        }
-        self.internal_reflectance = (2.0 * internal / TABLE as f64) as f32;
+        let key = (
+            self.distribution,
+            self.alpha.to_bits(),
+            self.int_ior.to_bits(),
+            self.ext_ior.to_bits(),
+        );
+        let cache = TABLES.get_or_init(|| Mutex::new(HashMap::new()));
+        let cached = cache.lock().ok().and_then(|c| c.get(&key).copied());
+        let (external, internal) = cached.unwrap_or_else(|| {
+            let t = tables(self.distribution, self.alpha, self.int_ior, self.ext_ior);
+            if let Ok(mut c) = cache.lock() {
+                c.insert(key, t);
+            }
+            t
+        });
+        self.external_transmittance = external;
+        self.internal_reflectance = internal;
     }
 
     /// The same with a specular tint.
