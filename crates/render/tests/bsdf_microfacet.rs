@@ -1058,3 +1058,41 @@ fn every_new_bsdf_renders_finite_under_both_integrators() {
         }
     }
 }
+
+/// Rough plastic's precomputed coating terms against the same Walter quadrature: the transmittance
+/// from outside is 1 − R_rough(μ), and the internal diffuse reflectance ≈ 2 ∫ R_rough(μ) μ dμ seen
+/// from inside (TIR included).
+#[test]
+fn roughplastic_tables_match_walter_quadrature() {
+    for kind in [Beckmann, Ggx] {
+        let alpha = 0.3f32;
+        let Bsdf::RoughPlastic(p) = rough_plastic(kind, alpha, true) else {
+            unreachable!()
+        };
+        let (ei, ee) = (f64::from(PLASTIC_INT_IOR), f64::from(PLASTIC_EXT_IOR));
+        for mu in [0.2f32, 0.5, 0.9] {
+            let (r, _) = walter_albedo(kind, f64::from(alpha), f64::from(mu), Some((ee, ei)));
+            let t = f64::from(p.external_transmittance(mu));
+            assert!(
+                (t - (1.0 - r)).abs() < 2e-3,
+                "{kind:?} μ={mu}: table {t}, Walter {}",
+                1.0 - r
+            );
+        }
+        // Mitsuba's rule: twice the mean of R(μ) μ over μ = i/63, i = 0..63 (μ = 0 raised to 1e-6),
+        // which is 63/64 of a trapezoid rule: the table reproduces that definition.
+        let internal: f64 = (0..64)
+            .map(|i| {
+                let mu = (f64::from(i) / 63.0).max(1e-6);
+                walter_albedo(kind, f64::from(alpha), mu, Some((ei, ee))).0 * mu
+            })
+            .sum::<f64>()
+            * 2.0
+            / 64.0;
+        let got = f64::from(p.internal_reflectance());
+        assert!(
+            (got - internal).abs() < 2e-3,
+            "{kind:?}: internal reflectance {got}, Walter {internal}"
+        );
+    }
+}
