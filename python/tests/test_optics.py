@@ -334,3 +334,15 @@ def test_errors_are_clear():
         optics.fresnel(np.ones(3), 1.0, np.ones(4) * 1.5)  # shapes do not broadcast
     with pytest.raises(TypeError):
         optics.fresnel(np.array([0.5 + 1j]), 1.0, 1.5)
+
+
+def test_versions_agree_with_cargo_toml():
+    import re
+
+    import snell
+
+    cargo = (ROOT / "Cargo.toml").read_text()
+    version = re.search(r'\[workspace\.package\][^\[]*?\bversion = "([^"]+)"', cargo, re.S).group(1)
+    assert snell.__version__ == version
+    out = subprocess.run([str(snell_cli()), "--version"], check=True, capture_output=True, text=True).stdout
+    assert out.strip() == f"snell {version}"
