@@ -58,12 +58,14 @@ impl Rng {
     }
 }
 
-/// One hit: cos θi, the indices, and the unit incident direction and normal it came from.
+/// One hit: cos θi, the indices, R0 of the pair (a per-material constant a renderer hoists), and the
+/// unit incident direction and normal it came from.
 #[derive(Clone, Copy)]
 struct Hit<T, V> {
     cos: T,
     eta1: T,
     eta2: T,
+    r0: T,
     i: V,
     n: V,
 }
@@ -83,6 +85,7 @@ fn hits_f64() -> Vec<Hit<f64, DVec3>> {
                 cos: -i.dot(n),
                 eta1,
                 eta2,
+                r0: snell_optics::r0(eta1, eta2),
                 i,
                 n,
             }
@@ -103,6 +106,7 @@ fn hits_f32() -> Vec<Hit<f32, Vec3>> {
                 cos: -i.dot(n),
                 eta1: h.eta1 as f32,
                 eta2: h.eta2 as f32,
+                r0: snell_optics::r0(h.eta1 as f32, h.eta2 as f32),
                 i,
                 n,
             }
@@ -188,6 +192,10 @@ fn scalar_passes<'a, T: Real, V: Vector<Scalar = T>>(
         .schlick2_powf());
     variant!("schlick2_mul", |h| Interface::new(h.cos, h.eta1, h.eta2)
         .schlick2());
+    variant!("schlick2_r0_hoisted", |h| Interface::new(
+        h.cos, h.eta1, h.eta2
+    )
+    .schlick2_with_r0(h.r0));
     variant!("directions_exact", |h| Interface::from_directions(
         h.i, h.n, h.eta1, h.eta2
     )
@@ -362,7 +370,18 @@ fn main() {
     let (a32, b32, z32) = (operands::<f32>(1), operands::<f32>(2), vec![0f32; N]);
     let (a64, b64, z64) = (operands::<f64>(1), operands::<f64>(2), vec![0f64; N]);
 
+    // One index pair per call site (a renderer's one material): 1.5 → 1, the pair where Schlick2
+    // needs cos θt and TIR occurs, shuffled angles.
+    let fixed = |h: &[Hit<f64, DVec3>]| -> Vec<Hit<f64, DVec3>> {
+        h.iter()
+            .copied()
+            .filter(|h| h.eta1 == 1.5 && h.eta2 == 1.0)
+            .collect()
+    };
+    let h64_fixed: Vec<_> = h64.iter().map(|o| fixed(o)).collect();
+
     let mut passes = Vec::new();
+    passes.extend(scalar_passes("scalar_f64_fixed_pair", &h64_fixed));
     passes.extend(scalar_passes("scalar_f32", &h32));
     passes.extend(scalar_passes("scalar_f64", &h64));
     passes.extend(scalar_passes("scalar_f64_sorted", &h64_sorted));

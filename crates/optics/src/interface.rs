@@ -167,13 +167,22 @@ impl<T: Real> Interface<T> {
     /// when η1 ≤ η2, in cos θt when η1 > η2, and 1 on TIR.
     #[inline]
     pub fn schlick2(&self) -> T {
-        if self.eta1 <= self.eta2 {
-            schlick_from_cos(self.r0(), self.cos_theta_i)
-        } else if self.tir {
-            T::ONE
+        self.schlick2_with_r0(self.r0())
+    }
+
+    /// [`Interface::schlick2`] with R0 (31) given, as a renderer hoists it (it depends only on the
+    /// material's two indices). Branch-free: both choices are selects on computed values (cos θt is 0
+    /// on TIR, and TIR gives exactly 1), so a mixed stream of η1 ≤ η2, η1 > η2 and TIR costs no
+    /// mispredicted branch. Same bits as the branching form.
+    #[inline]
+    pub fn schlick2_with_r0(&self, r0: T) -> T {
+        let c = if self.eta1 <= self.eta2 {
+            self.cos_theta_i
         } else {
-            schlick_from_cos(self.r0(), self.cos_theta_t)
-        }
+            self.cos_theta_t
+        };
+        let r = schlick_from_cos(r0, c);
+        if self.tir { T::ONE } else { r }
     }
 
     /// [`Interface::schlick2`] with the fifth power by `powf`.
