@@ -11,6 +11,7 @@
 
 #![warn(missing_docs)]
 
+mod accel;
 mod errors;
 mod optics;
 mod render;
@@ -24,5 +25,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     optics::register(m)?;
     render::register(m)?;
+    accel::register(m)?;
     Ok(())
 }

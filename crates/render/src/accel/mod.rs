@@ -8,6 +8,7 @@
 use glam::Vec3;
 
 pub mod bvh;
+pub mod triangles;
 
 use crate::RenderError;
 use crate::core::{Aabb, Ray, SurfaceHit};
