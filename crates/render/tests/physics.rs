@@ -483,7 +483,7 @@ fn thin_pane_transmits_like_a_slab() {
     }
 }
 
-/// An environment map bright (2) above the horizon and black below lights a Lambertian floor (ρ = 0.5)
+/// An environment map bright (mean 2) above the horizon and black below lights a Lambertian floor (ρ = 0.5)
 /// with irradiance 2π, so the floor reads ρ · 2 = 1. The map's importance sampling (all its mass in the
 /// upper half), its pdf and the MIS weights must agree for this to hold.
 #[test]
@@ -491,9 +491,11 @@ fn environment_map_lights_a_floor_like_its_closed_form() {
     use snell_render::core::image::Image;
     use snell_render::light::EnvMap;
     use std::sync::Arc;
-    let (w, h) = (32u32, 16u32);
+    // Mitsuba's rows sit at v = j/(H − 1): with H odd, row H/2 lies on the horizon, so the bilinear
+    // lookup is bright on the whole upper hemisphere and black below.
+    let (w, h) = (32u32, 17u32);
     let mut img = Image::new(w, h);
-    for y in 0..h / 2 {
+    for y in 0..=h / 2 {
         for x in 0..w {
             // Some azimuthal variation, so importance sampling is not uniform within the sky either.
             img.pixels[(y * w + x) as usize] = Color::splat(if x % 4 == 0 { 5.0 } else { 1.0 });

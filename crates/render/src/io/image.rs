@@ -147,12 +147,13 @@ pub fn read_exr_rgb(path: &Path) -> Result<Image, RenderError> {
     })
 }
 
-/// Reads a texture as linear RGB: `.exr` through [`read_exr_rgb`] (already linear); `.png`, `.jpg` and
-/// `.jpeg` through the `image` crate (8 or 16 bits, grey or colour, alpha dropped), decoded from sRGB
+/// Reads a texture as linear RGB: `.exr` through [`read_exr_rgb`] and Radiance `.hdr` (RGBE) through
+/// the `image` crate (both already linear); `.png`, `.jpg` and `.jpeg` through the `image` crate (8 or 16 bits, grey or colour, alpha dropped), decoded from sRGB
 /// to linear unless `raw` (for data such as normal or roughness maps, which are stored linearly).
 pub fn read_image_rgb(path: &Path, raw: bool) -> Result<Image, RenderError> {
     match extension(path).as_str() {
         "exr" => read_exr_rgb(path),
+        "hdr" => read_hdr(path),
         "png" | "jpg" | "jpeg" => {
             let decoded = image::ImageReader::open(path)
                 .map_err(|source| RenderError::Io {
@@ -181,8 +182,36 @@ pub fn read_image_rgb(path: &Path, raw: bool) -> Result<Image, RenderError> {
         other => Err(RenderError::Image {
             path: path.to_path_buf(),
             message: format!(
-                "unsupported texture extension {other:?}: expected .exr, .png, .jpg or .jpeg"
+                "unsupported texture extension {other:?}: expected .exr, .hdr, .png, .jpg or .jpeg"
             ),
         }),
     }
+}
+
+/// Reads a Radiance RGBE (`.hdr`) file as linear RGB. Radiance's header starts with `#?` and the name
+/// of the program that wrote it; the `image` crate accepts only `#?RADIANCE`, so another name (such
+/// as Mitsuba's `#?RGBE`) is replaced by it before decoding.
+fn read_hdr(path: &Path) -> Result<Image, RenderError> {
+    let mut bytes = std::fs::read(path).map_err(|source| RenderError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    if bytes.starts_with(b"#?") && !bytes.starts_with(b"#?RADIANCE") {
+        let end = bytes
+            .iter()
+            .position(|&b| b == b'\n')
+            .unwrap_or(bytes.len());
+        bytes.splice(..end, b"#?RADIANCE".iter().copied());
+    }
+    let decoded = image::load_from_memory_with_format(&bytes, image::ImageFormat::Hdr)
+        .map_err(|e| image_error(path, e))?;
+    let rgb = decoded.to_rgb32f();
+    Ok(Image {
+        width: rgb.width(),
+        height: rgb.height(),
+        pixels: rgb
+            .pixels()
+            .map(|p| Color::new(p.0[0], p.0[1], p.0[2]))
+            .collect(),
+    })
 }
