@@ -404,7 +404,7 @@ pub static PLUGINS: &[Plugin] = &[
     partly(
         Emitter,
         "envmap",
-        "bilinear lookup (snell looks up the nearest texel), .hdr files, a nested bitmap",
+        "a nested bitmap (a Python-side object in Mitsuba)",
         &[
             r("filename"),
             r("scale"),

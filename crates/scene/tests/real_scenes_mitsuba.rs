@@ -11,16 +11,18 @@
 //!
 //! A scene may be marked with a known renderer gap (a change issue 9 still needs in `crates/render`):
 //! its figures are printed and only a looser mean bound (3%) is asserted, until the renderer change
-//! lands and the mark is removed. `thindielectric_water_matpreview` is one (mean −1.45%, RMSE ratio
-//! 1.75 at 64 spp; −1.5% at 512 spp, so a bias, not noise). Measured causes:
-//!
-//! - snell's `ThinDielectric` reflects (and evaluates Fresnel) about the *geometric* normal, Mitsuba
-//!   about the shading normal: on the smooth matpreview mesh snell's reflections are faceted. snell's
-//!   image is bit-identical with and without `face_normals` on the glass, and with `face_normals` set
-//!   on it (an edited copy, for the diagnosis only) Mitsuba gives mean 0.2585 instead of 0.2601,
-//!   within 0.24–0.43% of snell;
-//! - the environment map (512 × 256) is looked up at the nearest texel by snell and bilinearly by
-//!   Mitsuba: giving Mitsuba an 8× nearest-upsampled copy of the map moves its mean by −0.17%.
+//! lands and the mark is removed. `thindielectric_water_matpreview` is one: mean −0.51%, RMSE ratio
+//! 1.66 at 64 spp, but mean +0.07% (worst channel) at 1024 spp, so no bias is left (the thin
+//! dielectric uses the shading normal and the envmap is Mitsuba's bilinear lookup); what differs is
+//! the noise. Measured cause: the scene's film uses Mitsuba's default `gaussian` filter, and Mitsuba
+//! *splats* every sample onto all pixels within the filter radius (2 px), weighting by the filter and
+//! dividing by the summed weights, so each pixel averages samples from about π pixels' worth of
+//! area; snell importance-samples the filter (pbrt-v4), one pixel per sample, an unbiased estimate of
+//! the same filtered image with about π× the variance (√π ≈ 1.77× the RMSE). With `box` filters
+//! (an edited copy, for the diagnosis only: the window rendered by Mitsuba at 1024 spp seed 0 and
+//! 64 spp seed 1, and by snell at 64 spp), snell's RMSE ratio is 0.94. The fix is a splatting film
+//! for non-box filters (weights summed in fixed point, tiles and crops with a margin of the filter
+//! radius), the same machinery `ptracer` needs.
 
 mod common;
 
@@ -39,8 +41,8 @@ const SCENES: &[Compared] = &[
         "thindielectric_water_matpreview",
         Some([360, 270, 600, 450]),
         Some(
-            "thindielectric reflects about the geometric normal (Mitsuba: the shading normal); \
-             envmap nearest-texel lookup (Mitsuba: bilinear)",
+            "Mitsuba splats each sample over the gaussian filter's footprint (lower noise per \
+             pixel); snell importance-samples the filter, one pixel per sample",
         ),
     ),
     ("directional_floating_sphere", None, None),
