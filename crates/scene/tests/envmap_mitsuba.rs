@@ -15,7 +15,7 @@ const BLOCK: usize = 8;
 fn zoomed_envmap_agrees_with_mitsuba_per_block() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     let defines = [("spp".to_string(), "256".to_string())];
-    let (scene, _) = snell_scene::load_file(&root.join("scenes/envmap_zoom.xml"), &defines)
+    let (scene, _) = snell_scene::load_file(root.join("scenes/envmap_zoom.xml"), &defines)
         .unwrap_or_else(|e| panic!("{e}"));
     let mut settings = scene.settings.clone();
     settings.seed = 0;
