@@ -20,6 +20,8 @@ pub enum IntegratorName {
     Whitted,
     /// Unbiased path tracing with next-event estimation and MIS.
     Path,
+    /// Direct illumination only (Mitsuba's `direct`): emitter and BSDF samples with MIS.
+    Direct,
 }
 
 /// Arguments of `snell render`.
@@ -163,6 +165,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         integrator: args.integrator.map(|n| match n {
             IntegratorName::Whitted => IntegratorKind::Whitted,
             IntegratorName::Path => IntegratorKind::Path,
+            IntegratorName::Direct => IntegratorKind::Direct,
         }),
         max_depth: args.max_depth,
         spp: args.spp,

@@ -26,12 +26,15 @@ const PATH_NO_RR: Integrator = Integrator::Path {
     hide_emitters: false,
 };
 
-/// Direct light only, two ways: path tracing to depth 2, and Whitted (which takes only direct light
+/// Direct light only, three ways: path tracing to depth 2, `direct`, and Whitted (which takes only direct light
 /// on diffuse surfaces).
-const DIRECT_ONLY: [Integrator; 2] = [
+const DIRECT_ONLY: [Integrator; 3] = [
     Integrator::Path {
         max_depth: 2,
         rr_depth: 5,
+        hide_emitters: false,
+    },
+    Integrator::Direct {
         hide_emitters: false,
     },
     Integrator::Whitted { max_depth: 16 },

@@ -595,11 +595,9 @@ impl<'a> Builder<'a> {
                 rr_depth: p.int("rr_depth", 5, 1..=1_000_000)? as u32,
                 hide_emitters: p.bool("hide_emitters", false)?,
             },
-            // Direct illumination = paths of two vertices, never ended by roulette. Its sample
+            // Direct illumination (paths of two vertices, never ended by roulette). Its sample
             // counts are accepted with a warning (the table): the expected image is the same.
-            "direct" => Integrator::Path {
-                max_depth: 2,
-                rr_depth: u32::MAX,
+            "direct" => Integrator::Direct {
                 hide_emitters: p.bool("hide_emitters", false)?,
             },
             "whitted" => Integrator::whitted().with_max_depth(depth(16)? as i32),

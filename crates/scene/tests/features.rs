@@ -127,10 +127,13 @@ fn integrators() {
         load(r#"<integrator type="whitted"><integer name="max_depth" value="5"/></integrator>"#);
     assert_eq!(s.integrator, Integrator::Whitted { max_depth: 5 });
     let s = load(r#"<integrator type="direct"/>"#);
-    assert!(matches!(
+    assert_eq!(
         s.integrator,
-        Integrator::Path { max_depth: 2, .. }
-    ));
+        Integrator::Direct {
+            hide_emitters: false
+        }
+    );
+    assert_eq!(s.integrator.name(), "direct");
 }
 
 fn first_material(s: &snell_render::scene::Scene) -> Bsdf {

@@ -23,17 +23,24 @@ pub enum IntegratorKind {
     Whitted,
     /// [`Integrator::Path`].
     Path,
+    /// [`Integrator::Direct`].
+    Direct,
 }
 
 impl IntegratorKind {
     /// Every kind, in the order the CLI lists them.
-    pub const ALL: [IntegratorKind; 2] = [IntegratorKind::Path, IntegratorKind::Whitted];
+    pub const ALL: [IntegratorKind; 3] = [
+        IntegratorKind::Path,
+        IntegratorKind::Direct,
+        IntegratorKind::Whitted,
+    ];
 
     /// The name the CLI, Python and scene files use.
     pub fn name(self) -> &'static str {
         match self {
             IntegratorKind::Whitted => "whitted",
             IntegratorKind::Path => "path",
+            IntegratorKind::Direct => "direct",
         }
     }
 }
@@ -47,12 +54,12 @@ impl fmt::Display for IntegratorKind {
 impl FromStr for IntegratorKind {
     type Err = RenderError;
 
-    /// `whitted` or `path`; anything else is an error naming both.
+    /// `path`, `direct` or `whitted`; anything else is an error naming them.
     fn from_str(s: &str) -> Result<Self, RenderError> {
         IntegratorKind::ALL
             .into_iter()
             .find(|k| k.name() == s)
-            .ok_or_else(|| RenderError::invalid("integrator", s, "whitted or path"))
+            .ok_or_else(|| RenderError::invalid("integrator", s, "path, direct or whitted"))
     }
 }
 
@@ -73,6 +80,14 @@ pub enum Integrator {
         max_depth: i32,
         /// Depth from which Russian roulette may end a path.
         rr_depth: u32,
+        /// Hide directly visible emitters (and the environment behind the scene).
+        hide_emitters: bool,
+    },
+    /// Mitsuba 3's `direct`: direct illumination only, one emitter sample and one BSDF sample at the
+    /// first surface combined by MIS, plus emitters seen directly. Its estimator is the path
+    /// tracer's on paths of two vertices with no Russian roulette (the same rays and weights), so
+    /// its image is the same bits as [`Integrator::Path`] with `max_depth` 2 and roulette off.
+    Direct {
         /// Hide directly visible emitters (and the environment behind the scene).
         hide_emitters: bool,
     },
@@ -100,6 +115,7 @@ impl Integrator {
         match self {
             Integrator::Whitted { .. } => IntegratorKind::Whitted,
             Integrator::Path { .. } => IntegratorKind::Path,
+            Integrator::Direct { .. } => IntegratorKind::Direct,
         }
     }
 
@@ -108,7 +124,8 @@ impl Integrator {
         self.kind().name()
     }
 
-    /// The same integrator with another maximum depth (Mitsuba's `max_depth`; for Whitted, −1 means 64).
+    /// The same integrator with another maximum depth (Mitsuba's `max_depth`; for Whitted, −1 means 64;
+    /// `direct` has no depth, as in Mitsuba, and stays as it is).
     pub fn with_max_depth(self, max_depth: i32) -> Self {
         match self {
             Integrator::Whitted { .. } => Integrator::Whitted {
@@ -123,6 +140,7 @@ impl Integrator {
                 rr_depth,
                 hide_emitters,
             },
+            Integrator::Direct { .. } => self,
         }
     }
 
@@ -137,12 +155,16 @@ impl Integrator {
         let depth = match self {
             Integrator::Whitted { max_depth } => max_depth as i32,
             Integrator::Path { max_depth, .. } => max_depth,
+            Integrator::Direct { .. } => 2,
         };
         let mut it = match kind {
             None => self,
             Some(k) if k == self.kind() => self,
             Some(IntegratorKind::Whitted) => Integrator::whitted(),
             Some(IntegratorKind::Path) => Integrator::default().with_max_depth(depth),
+            Some(IntegratorKind::Direct) => Integrator::Direct {
+                hide_emitters: false,
+            },
         };
         if let Some(d) = max_depth {
             if d < -1 || d == 0 {
@@ -181,6 +203,18 @@ impl Integrator {
                 path::Params {
                     max_depth,
                     rr_depth,
+                    hide_emitters,
+                },
+                sampler,
+                rays,
+            ),
+            Integrator::Direct { hide_emitters } => path::radiance(
+                scene,
+                ray,
+                t_max,
+                path::Params {
+                    max_depth: 2,
+                    rr_depth: u32::MAX,
                     hide_emitters,
                 },
                 sampler,
