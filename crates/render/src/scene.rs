@@ -332,7 +332,31 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
             check_texture("diffuse_reflectance", p.diffuse_reflectance())?;
             check_color("specular_reflectance", p.specular_reflectance())
         }
+        Bsdf::Null => Ok(()),
+        Bsdf::Mask(m) => {
+            check_unit_texture("opacity", &m.opacity)?;
+            validate_material(&m.nested)
+        }
+        Bsdf::Blend(b) => {
+            check_unit_texture("weight", &b.weight)?;
+            validate_material(&b.first)?;
+            validate_material(&b.second)
+        }
     }
+}
+
+/// A mixing weight or opacity: a texture with finite values in [0, 1] (Mitsuba clamps to that
+/// range; snell rejects values outside it rather than change them silently).
+fn check_unit_texture(what: &str, t: &Texture) -> Result<(), RenderError> {
+    check_texture(what, t)?;
+    if t.max_value() > 1.0 {
+        return Err(RenderError::invalid(
+            what,
+            t.max_value(),
+            "values in [0, 1]",
+        ));
+    }
+    Ok(())
 }
 
 impl Scene {

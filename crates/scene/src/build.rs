@@ -25,6 +25,9 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+#[path = "bsdf_layered.rs"]
+mod bsdf_layered;
+
 /// An enum of the plugins of one kind that the loader builds, parsed from the `type` name, so that
 /// every match over them is exhaustive: a plugin added to the table and not here is an internal error
 /// caught by the tests, and one added here is a compile error wherever it must be built.
@@ -56,6 +59,9 @@ plugin_enum!(
         ThinDielectric = "thindielectric",
         Conductor = "conductor",
         TwoSided = "twosided",
+        Null = "null",
+        Mask = "mask",
+        BlendBsdf = "blendbsdf",
     }
 );
 
@@ -808,6 +814,9 @@ impl<'a> Builder<'a> {
                     }
                 }
             }
+            BsdfPlugin::Null => Bsdf::Null,
+            BsdfPlugin::Mask => self.mask_bsdf(e, &p)?,
+            BsdfPlugin::BlendBsdf => self.blend_bsdf(e, &p)?,
         };
         p.finish(&mut self.warnings)?;
         Ok(m)

@@ -30,12 +30,17 @@
 //! glossy, so the path tracer samples them with MIS and the Whitted tracer evaluates them for direct
 //! light only. [`Plastic`] has a delta (coating) and a diffuse lobe.
 //!
+//! `layered.rs` holds the BSDFs made of others: `null` (the null lobe, [`BsdfFlags::NULL`]),
+//! [`Mask`] (the nested BSDF or the null lobe, by a textured opacity) and [`Blend`] (two BSDFs mixed
+//! by a textured weight).
+//!
 //! Files: `mod.rs` the interface and the [`Bsdf`] enum; one file per BSDF. Must not know: shapes,
 //! lights, integrators, files.
 
 mod conductor;
 mod dielectric;
 mod diffuse;
+mod layered;
 pub mod microfacet;
 mod plastic;
 mod roughconductor;
@@ -47,6 +52,7 @@ mod twosided;
 pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
+pub use layered::{Blend, Mask};
 pub use microfacet::{MicrofacetDistribution, MicrofacetType, Roughness};
 pub use plastic::{PLASTIC_EXT_IOR, PLASTIC_INT_IOR, Plastic, fresnel_diffuse_reflectance};
 pub use roughconductor::RoughConductor;
@@ -79,12 +85,16 @@ impl BsdfFlags {
     pub const DIFFUSE_REFLECTION: BsdfFlags = BsdfFlags(16);
     /// Diffuse transmission.
     pub const DIFFUSE_TRANSMISSION: BsdfFlags = BsdfFlags(32);
+    /// Mitsuba's null lobe: the ray passes on unchanged (`wi = −wo`, η = 1), as through a hole in
+    /// a `mask` or a `null` surface. Like Mitsuba's `BSDFFlags::Null` it is a delta transmission
+    /// lobe (in [`BsdfFlags::DELTA`] and [`BsdfFlags::TRANSMISSION`]), but a flag of its own.
+    pub const NULL: BsdfFlags = BsdfFlags(64);
     /// Every reflection lobe.
     pub const REFLECTION: BsdfFlags = BsdfFlags(1 | 4 | 16);
-    /// Every transmission lobe.
-    pub const TRANSMISSION: BsdfFlags = BsdfFlags(2 | 8 | 32);
-    /// Every delta lobe.
-    pub const DELTA: BsdfFlags = BsdfFlags(1 | 2);
+    /// Every transmission lobe (the null lobe included).
+    pub const TRANSMISSION: BsdfFlags = BsdfFlags(2 | 8 | 32 | 64);
+    /// Every delta lobe (the null lobe included).
+    pub const DELTA: BsdfFlags = BsdfFlags(1 | 2 | 64);
     /// Every glossy lobe.
     pub const GLOSSY: BsdfFlags = BsdfFlags(4 | 8);
     /// Every diffuse lobe.
@@ -92,7 +102,7 @@ impl BsdfFlags {
     /// Every lobe with a density (glossy or diffuse): what light sampling can reach.
     pub const SMOOTH: BsdfFlags = BsdfFlags(4 | 8 | 16 | 32);
     /// Every lobe.
-    pub const ALL: BsdfFlags = BsdfFlags(63);
+    pub const ALL: BsdfFlags = BsdfFlags(127);
 
     /// Whether every lobe of `other` is in `self`.
     #[inline]
@@ -333,6 +343,12 @@ pub enum Bsdf {
     Plastic(Plastic),
     /// Rough plastic: a microfacet coating reflection over a diffuse base.
     RoughPlastic(RoughPlastic),
+    /// Mitsuba's `null`: no scattering, the ray passes on through the surface (the null lobe).
+    Null,
+    /// Mitsuba's `mask`: the nested BSDF where the (textured) opacity says, else a pass-through.
+    Mask(Mask),
+    /// Mitsuba's `blendbsdf`: a (textured) mix of two BSDFs.
+    Blend(Blend),
 }
 
 impl Bsdf {
@@ -352,6 +368,9 @@ impl Bsdf {
             }
             Bsdf::Plastic(_) => BsdfFlags::DELTA_REFLECTION | BsdfFlags::DIFFUSE_REFLECTION,
             Bsdf::RoughPlastic(_) => BsdfFlags::GLOSSY_REFLECTION | BsdfFlags::DIFFUSE_REFLECTION,
+            Bsdf::Null => BsdfFlags::NULL,
+            Bsdf::Mask(m) => m.flags(),
+            Bsdf::Blend(m) => m.flags(),
         }
     }
 
@@ -370,6 +389,9 @@ impl Bsdf {
             Bsdf::RoughDielectric(m) => m.sample(ctx, h, u1, u2),
             Bsdf::Plastic(m) => m.sample(ctx, h, u1, u2),
             Bsdf::RoughPlastic(m) => m.sample(ctx, h, u1, u2),
+            Bsdf::Null => layered::sample_null(ctx, h),
+            Bsdf::Mask(m) => m.sample(ctx, h, u1, u2),
+            Bsdf::Blend(m) => m.sample(ctx, h, u1, u2),
         }
     }
 
@@ -384,6 +406,9 @@ impl Bsdf {
             Bsdf::RoughDielectric(m) => m.eval(ctx, h, wi),
             Bsdf::Plastic(m) => m.eval(ctx, h, wi),
             Bsdf::RoughPlastic(m) => m.eval(ctx, h, wi),
+            Bsdf::Null => Color::ZERO,
+            Bsdf::Mask(m) => m.eval(ctx, h, wi),
+            Bsdf::Blend(m) => m.eval(ctx, h, wi),
         }
     }
 
@@ -398,6 +423,9 @@ impl Bsdf {
             Bsdf::RoughDielectric(m) => m.pdf(ctx, h, wi),
             Bsdf::Plastic(m) => m.pdf(ctx, h, wi),
             Bsdf::RoughPlastic(m) => m.pdf(ctx, h, wi),
+            Bsdf::Null => 0.0,
+            Bsdf::Mask(m) => m.pdf(ctx, h, wi),
+            Bsdf::Blend(m) => m.pdf(ctx, h, wi),
         }
     }
 }

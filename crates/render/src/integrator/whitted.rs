@@ -2,7 +2,7 @@
 //!
 //! Through the same BSDF interface as the path tracer: at every hit the non-delta lobes are evaluated
 //! for direct light from point, directional and area lights (one shadow ray each), and each delta lobe
-//! (reflection, transmission) is followed as its own branch, by sampling the BSDF restricted to that
+//! (reflection, transmission, and the null lobe of `mask` and `null`) is followed as its own branch, by sampling the BSDF restricted to that
 //! lobe, so the branch weight is R or T exactly. Glossy lobes are evaluated for direct light only.
 
 use crate::Color;
@@ -49,7 +49,11 @@ fn trace(
         l += direct(scene, &hit, &local, sampler, rays);
     }
     if depth + 1 < max_depth {
-        for lobe in [BsdfFlags::DELTA_REFLECTION, BsdfFlags::DELTA_TRANSMISSION] {
+        for lobe in [
+            BsdfFlags::DELTA_REFLECTION,
+            BsdfFlags::DELTA_TRANSMISSION,
+            BsdfFlags::NULL,
+        ] {
             if !flags.intersects(lobe) {
                 continue;
             }

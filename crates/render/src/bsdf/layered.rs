@@ -1,0 +1,278 @@
+//! BSDFs made of other BSDFs, as Mitsuba 3 defines them: `null` (no scattering: the ray passes on),
+//! `mask` (the nested BSDF with probability `opacity`, else a pass-through) and `blendbsdf` (two BSDFs
+//! mixed by `weight`).
+//!
+//! All three are two-way mixtures f = (1 − w)·f_a + w·f_b, with the null lobe as `f_a` of a mask
+//! (Mitsuba's `mask.cpp` and `blendbsdf.cpp`: `eval` and `pdf` are the weighted sums, `sample` picks a
+//! side with probability 1 − w or w). snell's `sample` reports the mixture's pdf (the weighted sum over
+//! both sides for a smooth lobe, `w · pdf` for a delta one), so that `sample`, `pdf` and `eval` agree,
+//! which the χ² tests check; Mitsuba's `sample` reports the chosen side's own pdf, which only changes
+//! its MIS weights, not the expected image.
+//!
+//! Under a context restricted to delta lobes only (the Whitted branches), a side that the context
+//! excludes or whose weight is 0 is skipped and the other's weight scaled by its mixing weight, and where
+//! both sides give the same direction (a mirror blended with plastic's coating, a hole with a thin
+//! pane's straight transmission) their weights are summed: each branch is then the exact sum. Where both
+//! sides give different delta directions in the same lobe (two refracting indices), the branch takes
+//! one side, chosen by `u1`, as the path tracer does.
+//!
+//! The null lobe ([`BsdfFlags::NULL`]) is a delta lobe: the path tracer follows it as a bounce
+//! without next-event estimation, and shadow rays stop at any surface, holes included. Both match
+//! Mitsuba 3.9.1's `path` integrator (`scalar_rgb`), checked by rendering: a `null` plane between a
+//! point light and a floor leaves the floor black, and seen through a `null` plane the floor is black
+//! at `max_depth` 2 and lit at 3 (the crossing counts towards `max_depth`).
+
+use super::{Bsdf, BsdfContext, BsdfFlags, BsdfSample, LocalHit, finite_or_zero};
+use crate::Color;
+use crate::texture::Texture;
+use glam::{Vec2, Vec3};
+
+/// The one `null` BSDF that a [`Mask`]'s transparent side refers to.
+static NULL: Bsdf = Bsdf::Null;
+
+/// `null`'s sample: `wi = −wo` with weight 1 and probability 1, where the context allows the null lobe.
+#[inline]
+pub(super) fn sample_null(ctx: &BsdfContext, h: &LocalHit) -> Option<BsdfSample> {
+    ctx.allows(BsdfFlags::NULL).then(|| BsdfSample {
+        wi: -h.wo,
+        weight: Color::ONE,
+        pdf: 1.0,
+        lobe: BsdfFlags::NULL,
+        eta: 1.0,
+    })
+}
+
+/// Mitsuba's `mask`: the nested BSDF with probability `opacity` (clamped to [0, 1], read as a float
+/// texture), else the null lobe. f = opacity · f_nested plus (1 − opacity) times a pass-through.
+#[derive(Clone, Debug)]
+pub struct Mask {
+    /// The opaque part.
+    pub nested: Box<Bsdf>,
+    /// Where the surface is (1) and is not (0) there; Mitsuba's default is 0.5.
+    pub opacity: Texture,
+}
+
+impl Mask {
+    /// `nested` where `opacity` says.
+    pub fn new(nested: Bsdf, opacity: Texture) -> Self {
+        Mask {
+            nested: Box::new(nested),
+            opacity,
+        }
+    }
+
+    #[inline]
+    fn mix(&self, h: &LocalHit) -> Mix<'_> {
+        Mix {
+            a: &NULL,
+            b: &self.nested,
+            w: unit(self.opacity.eval_1(h.uv)),
+        }
+    }
+
+    #[inline]
+    pub(super) fn flags(&self) -> BsdfFlags {
+        self.nested.flags() | BsdfFlags::NULL
+    }
+
+    #[inline]
+    pub(super) fn sample(
+        &self,
+        ctx: &BsdfContext,
+        h: &LocalHit,
+        u1: f32,
+        u2: Vec2,
+    ) -> Option<BsdfSample> {
+        self.mix(h).sample(ctx, h, u1, u2)
+    }
+
+    #[inline]
+    pub(super) fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
+        self.mix(h).eval(ctx, h, wi)
+    }
+
+    #[inline]
+    pub(super) fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
+        self.mix(h).pdf(ctx, h, wi)
+    }
+}
+
+/// Mitsuba's `blendbsdf`: (1 − weight) · first + weight · second, the weight (clamped to [0, 1])
+/// read as a float texture: 0 is the first nested BSDF alone, 1 the second.
+#[derive(Clone, Debug)]
+pub struct Blend {
+    /// The BSDF at weight 0 (the first nested one in the file).
+    pub first: Box<Bsdf>,
+    /// The BSDF at weight 1.
+    pub second: Box<Bsdf>,
+    /// The mixing weight.
+    pub weight: Texture,
+}
+
+impl Blend {
+    /// `first` and `second` mixed by `weight`.
+    pub fn new(first: Bsdf, second: Bsdf, weight: Texture) -> Self {
+        Blend {
+            first: Box::new(first),
+            second: Box::new(second),
+            weight,
+        }
+    }
+
+    #[inline]
+    fn mix(&self, h: &LocalHit) -> Mix<'_> {
+        Mix {
+            a: &self.first,
+            b: &self.second,
+            w: unit(self.weight.eval_1(h.uv)),
+        }
+    }
+
+    #[inline]
+    pub(super) fn flags(&self) -> BsdfFlags {
+        self.first.flags() | self.second.flags()
+    }
+
+    #[inline]
+    pub(super) fn sample(
+        &self,
+        ctx: &BsdfContext,
+        h: &LocalHit,
+        u1: f32,
+        u2: Vec2,
+    ) -> Option<BsdfSample> {
+        self.mix(h).sample(ctx, h, u1, u2)
+    }
+
+    #[inline]
+    pub(super) fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
+        self.mix(h).eval(ctx, h, wi)
+    }
+
+    #[inline]
+    pub(super) fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
+        self.mix(h).pdf(ctx, h, wi)
+    }
+}
+
+/// A value clamped to [0, 1]; NaN becomes 0.
+#[inline]
+fn unit(x: f32) -> f32 {
+    if x > 0.0 { x.min(1.0) } else { 0.0 }
+}
+
+/// (1 − w) · a + w · b at one hit.
+struct Mix<'a> {
+    a: &'a Bsdf,
+    b: &'a Bsdf,
+    w: f32,
+}
+
+impl Mix<'_> {
+    /// Which sides can contribute under `ctx`: a nonzero weight and a lobe the context allows.
+    #[inline]
+    fn sides(&self, ctx: &BsdfContext) -> (bool, bool) {
+        (
+            self.w < 1.0 && self.a.flags().intersects(ctx.lobes),
+            self.w > 0.0 && self.b.flags().intersects(ctx.lobes),
+        )
+    }
+
+    #[inline]
+    fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
+        let (ea, eb) = self.sides(ctx);
+        let mut f = Color::ZERO;
+        if ea {
+            f += (1.0 - self.w) * self.a.eval(ctx, h, wi);
+        }
+        if eb {
+            f += self.w * self.b.eval(ctx, h, wi);
+        }
+        f
+    }
+
+    /// The density of [`Mix::sample`]: the weighted sum where both sides can be sampled, else the one
+    /// side's own.
+    #[inline]
+    fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
+        match self.sides(ctx) {
+            (true, true) => {
+                (1.0 - self.w) * self.a.pdf(ctx, h, wi) + self.w * self.b.pdf(ctx, h, wi)
+            }
+            (true, false) => self.a.pdf(ctx, h, wi),
+            (false, true) => self.b.pdf(ctx, h, wi),
+            (false, false) => 0.0,
+        }
+    }
+
+    fn sample(&self, ctx: &BsdfContext, h: &LocalHit, u1: f32, u2: Vec2) -> Option<BsdfSample> {
+        let (ea, eb) = self.sides(ctx);
+        match (ea, eb) {
+            (false, false) => None,
+            // One side only: its sample, scaled by its mixing weight (the other's density is 0 or
+            // excluded, so the mixture's pdf under this context is this side's).
+            (true, false) => scaled(self.a.sample(ctx, h, u1, u2)?, 1.0 - self.w),
+            (false, true) => scaled(self.b.sample(ctx, h, u1, u2)?, self.w),
+            (true, true) => {
+                if !ctx.lobes.intersects(BsdfFlags::SMOOTH)
+                    && let Some(s) = self.delta_sum(ctx, h, u1, u2)
+                {
+                    return Some(s);
+                }
+                self.sample_one(ctx, h, u1, u2)
+            }
+        }
+    }
+
+    /// Under a delta-only context: both sides' samples, summed where they coincide.
+    fn delta_sum(&self, ctx: &BsdfContext, h: &LocalHit, u1: f32, u2: Vec2) -> Option<BsdfSample> {
+        let sa = self.a.sample(ctx, h, u1, u2);
+        let sb = self.b.sample(ctx, h, u1, u2);
+        match (sa, sb) {
+            (Some(a), Some(b)) => {
+                let same = a.lobe == b.lobe
+                    && a.pdf == 1.0
+                    && b.pdf == 1.0
+                    && (a.wi - b.wi).length_squared() < 1e-10;
+                same.then(|| BsdfSample {
+                    weight: (1.0 - self.w) * a.weight + self.w * b.weight,
+                    ..a
+                })
+            }
+            (Some(a), None) => scaled(a, 1.0 - self.w),
+            (None, Some(b)) => scaled(b, self.w),
+            (None, None) => None,
+        }
+    }
+
+    /// One side chosen by `u1` (a with probability 1 − w), then sampled with `u1` rescaled.
+    fn sample_one(&self, ctx: &BsdfContext, h: &LocalHit, u1: f32, u2: Vec2) -> Option<BsdfSample> {
+        let pa = 1.0 - self.w;
+        let (chosen, p, u) = if u1 < pa {
+            (self.a, pa, u1 / pa)
+        } else {
+            (self.b, self.w, (u1 - pa) / self.w)
+        };
+        let mut s = chosen.sample(ctx, h, u.clamp(0.0, 1.0 - f32::EPSILON / 2.0), u2)?;
+        if s.is_delta() {
+            // The other side's delta lobes are a different direction almost surely: the mixture's
+            // probability of this one is p times the side's, and the weight f/pdf is the side's.
+            s.pdf *= p;
+        } else {
+            let pdf = self.pdf(ctx, h, s.wi);
+            if !(pdf > 0.0) {
+                return None;
+            }
+            s.weight = finite_or_zero(self.eval(ctx, h, s.wi) / pdf);
+            s.pdf = pdf;
+        }
+        (s.pdf > 0.0).then_some(s)
+    }
+}
+
+/// `s` with its weight multiplied by `w`; `None` when that makes it black.
+#[inline]
+fn scaled(mut s: BsdfSample, w: f32) -> Option<BsdfSample> {
+    s.weight *= w;
+    (s.weight.max_element() > 0.0).then_some(s)
+}

@@ -1,0 +1,64 @@
+//! The loader's BSDFs made of other BSDFs: `null`, `mask` and `blendbsdf` (Mitsuba 3.9's
+//! `null.cpp`, `mask.cpp`, `blendbsdf.cpp`). A child module of `build` so that it shares the
+//! builder's helpers.
+
+use super::Builder;
+use crate::error::SceneError;
+use crate::params::Params;
+use crate::xml::Elem;
+use snell_render::Color;
+use snell_render::bsdf::{Blend, Bsdf, Mask};
+
+impl<'a> Builder<'a> {
+    /// The nested `<bsdf>`s of `e`, built, in the file's order.
+    fn nested_bsdfs(&mut self, p: &Params<'a>) -> Result<Vec<(Bsdf, &'a Elem)>, SceneError> {
+        let inner: Vec<&'a Elem> = p.objects("bsdf").iter().map(|o| o.elem).collect();
+        inner
+            .into_iter()
+            .map(|one| Ok((self.bsdf(one)?, one)))
+            .collect()
+    }
+
+    /// `mask`: one nested BSDF and `opacity` (a float, colour or texture; default 0.5).
+    pub(super) fn mask_bsdf(&mut self, e: &'a Elem, p: &Params<'a>) -> Result<Bsdf, SceneError> {
+        let opacity = self.texture_param(p, "opacity", Color::splat(0.5))?;
+        let mut nested = self.nested_bsdfs(p)?;
+        if nested.len() > 1 {
+            return Err(SceneError::Structure {
+                location: nested[1].1.loc.clone(),
+                message: "bsdf 'mask' takes one nested <bsdf>".into(),
+            });
+        }
+        let Some((m, _)) = nested.pop() else {
+            return Err(SceneError::Structure {
+                location: e.loc.clone(),
+                message: "bsdf 'mask' needs a nested <bsdf>".into(),
+            });
+        };
+        Ok(Bsdf::Mask(Mask::new(m, opacity)))
+    }
+
+    /// `blendbsdf`: exactly two nested BSDFs and a required `weight` (0: the first, 1: the second).
+    pub(super) fn blend_bsdf(&mut self, e: &'a Elem, p: &Params<'a>) -> Result<Bsdf, SceneError> {
+        if !p.has("weight") && p.named_object("weight").is_none() {
+            return Err(super::missing(p, "weight"));
+        }
+        let weight = self.texture_param(p, "weight", Color::ZERO)?;
+        let mut nested = self.nested_bsdfs(p)?;
+        if nested.len() > 2 {
+            return Err(SceneError::Structure {
+                location: nested[2].1.loc.clone(),
+                message: "bsdf 'blendbsdf' takes exactly two nested <bsdf>s".into(),
+            });
+        }
+        match (nested.pop(), nested.pop()) {
+            (Some((second, _)), Some((first, _))) => {
+                Ok(Bsdf::Blend(Blend::new(first, second, weight)))
+            }
+            _ => Err(SceneError::Structure {
+                location: e.loc.clone(),
+                message: "bsdf 'blendbsdf' needs two nested <bsdf>s".into(),
+            }),
+        }
+    }
+}
