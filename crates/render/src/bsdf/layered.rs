@@ -230,10 +230,7 @@ impl Mix<'_> {
         let sb = self.b.sample(ctx, h, u1, u2);
         match (sa, sb) {
             (Some(a), Some(b)) => {
-                let same = a.lobe == b.lobe
-                    && a.pdf == 1.0
-                    && b.pdf == 1.0
-                    && (a.wi - b.wi).length_squared() < 1e-10;
+                let same = a.pdf == 1.0 && b.pdf == 1.0 && (a.wi - b.wi).length_squared() < 1e-10;
                 same.then(|| BsdfSample {
                     weight: (1.0 - self.w) * a.weight + self.w * b.weight,
                     ..a
