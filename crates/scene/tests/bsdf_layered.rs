@@ -1,0 +1,117 @@
+//! The loader's `null`, `mask` and `blendbsdf`: what each builds (read back from the scene at a hit),
+//! their defaults, and their errors with file:line:column.
+
+use glam::Vec3;
+use snell_render::Color;
+use snell_render::bsdf::Bsdf;
+use snell_render::core::Ray;
+use snell_render::texture::Texture;
+use snell_scene::{SceneError, load_str};
+
+const SENSOR: &str = r#"<sensor type="perspective"><float name="fov" value="40"/></sensor>"#;
+
+/// A scene with a sensor on line 2 and a unit sphere at the origin with `bsdf` on line 3.
+fn scene(bsdf: &str) -> String {
+    format!(
+        "<scene version=\"3.0.0\">\n{SENSOR}\n<shape type=\"sphere\">{bsdf}</shape>\n</scene>\n"
+    )
+}
+
+/// The BSDF of the sphere.
+fn load(bsdf: &str) -> Bsdf {
+    let (s, _) = load_str(&scene(bsdf), "t.xml", std::env::temp_dir(), &[]).expect("loads");
+    let hit = s
+        .intersect(&Ray::new(Vec3::new(0.0, 0.0, 5.0), -Vec3::Z), f32::INFINITY)
+        .expect("hits the sphere");
+    s.bsdf(&hit).clone()
+}
+
+fn err(bsdf: &str) -> SceneError {
+    match load_str(&scene(bsdf), "t.xml", std::env::temp_dir(), &[]) {
+        Ok(_) => panic!("expected an error for {bsdf}"),
+        Err(e) => e,
+    }
+}
+
+fn check(e: &SceneError, line: u32, col: u32, parts: &[&str]) {
+    let msg = e.to_string();
+    let loc = e.location();
+    assert_eq!((loc.line, loc.column), (line, col), "location of: {msg}");
+    assert!(msg.starts_with(&format!("t.xml:{line}:{col}: ")), "{msg}");
+    for p in parts {
+        assert!(msg.contains(p), "'{p}' missing from: {msg}");
+    }
+}
+
+#[test]
+fn null_mask_and_blend_build_what_the_file_says() {
+    assert!(matches!(load(r#"<bsdf type="null"/>"#), Bsdf::Null));
+
+    let Bsdf::Mask(m) = load(r#"<bsdf type="mask"><bsdf type="conductor"/></bsdf>"#) else {
+        panic!("not a mask")
+    };
+    assert!(matches!(m.opacity, Texture::Constant(c) if c == Color::splat(0.5)));
+    assert!(matches!(*m.nested, Bsdf::Conductor(_)));
+
+    let Bsdf::Mask(m) = load(
+        r#"<bsdf type="mask"><float name="opacity" value="0.25"/><bsdf type="twosided"><bsdf type="diffuse"/></bsdf></bsdf>"#,
+    ) else {
+        panic!("not a mask")
+    };
+    assert!(matches!(m.opacity, Texture::Constant(c) if c == Color::splat(0.25)));
+    assert!(matches!(*m.nested, Bsdf::TwoSided(_)));
+
+    // The first nested BSDF is the one at weight 0, the second at weight 1; a textured weight.
+    let Bsdf::Blend(b) = load(
+        r#"<bsdf type="blendbsdf"><texture name="weight" type="checkerboard"><float name="color0" value="0.1"/><float name="color1" value="0.9"/></texture><bsdf type="diffuse"/><bsdf type="dielectric"/></bsdf>"#,
+    ) else {
+        panic!("not a blend")
+    };
+    assert!(matches!(*b.first, Bsdf::Diffuse(_)));
+    assert!(matches!(*b.second, Bsdf::Dielectric(_)));
+    assert!(matches!(b.weight, Texture::Checkerboard { .. }));
+
+    // Referenced nested BSDFs and a mask inside a blend.
+    let xml = format!(
+        "<scene version=\"3.0.0\">\n{SENSOR}\n<bsdf type=\"conductor\" id=\"m\"/>\n<shape type=\"sphere\"><bsdf type=\"blendbsdf\"><float name=\"weight\" value=\"0.3\"/><ref id=\"m\"/><bsdf type=\"mask\"><ref id=\"m\"/></bsdf></bsdf></shape>\n</scene>\n"
+    );
+    let (s, _) = load_str(&xml, "t.xml", std::env::temp_dir(), &[]).expect("loads");
+    let hit = s
+        .intersect(&Ray::new(Vec3::new(0.0, 0.0, 5.0), -Vec3::Z), f32::INFINITY)
+        .unwrap();
+    let Bsdf::Blend(b) = s.bsdf(&hit) else {
+        panic!("not a blend")
+    };
+    assert!(matches!(*b.first, Bsdf::Conductor(_)));
+    assert!(matches!(&*b.second, Bsdf::Mask(m) if matches!(*m.nested, Bsdf::Conductor(_))));
+}
+
+#[test]
+fn errors_name_the_place() {
+    // Column 22 is where the sphere's <bsdf> starts on line 3.
+    let e = err(r#"<bsdf type="mask"/>"#);
+    check(&e, 3, 22, &["'mask' needs a nested <bsdf>"]);
+    let e = err(r#"<bsdf type="mask"><bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf>"#);
+    check(&e, 3, 62, &["one nested <bsdf>"]);
+    let e = err(
+        r#"<bsdf type="blendbsdf"><float name="weight" value="0.5"/><bsdf type="diffuse"/></bsdf>"#,
+    );
+    check(&e, 3, 22, &["needs two nested <bsdf>s"]);
+    let e = err(r#"<bsdf type="blendbsdf"><bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf>"#);
+    check(&e, 3, 22, &["weight"]);
+    let e = err(
+        r#"<bsdf type="blendbsdf"><float name="weight" value="0.5"/><bsdf type="diffuse"/><bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf>"#,
+    );
+    check(&e, 3, 123, &["exactly two"]);
+    // Out of [0, 1]: rejected by the renderer's validation, at the bsdf.
+    let e = err(
+        r#"<bsdf type="mask"><float name="opacity" value="1.5"/><bsdf type="diffuse"/></bsdf>"#,
+    );
+    check(&e, 3, 22, &["opacity", "[0, 1]"]);
+    // Unknown parameters name the accepted ones.
+    let e =
+        err(r#"<bsdf type="mask"><float name="opacty" value="0.5"/><bsdf type="diffuse"/></bsdf>"#);
+    check(&e, 3, 40, &["'opacty'", "opacity"]);
+    let e = err(r#"<bsdf type="null"><float name="opacity" value="0.5"/></bsdf>"#);
+    check(&e, 3, 40, &["'opacity'"]);
+}
