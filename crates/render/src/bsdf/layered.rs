@@ -257,7 +257,7 @@ impl Mix<'_> {
             s.pdf *= p;
         } else {
             let pdf = self.pdf(ctx, h, s.wi);
-            if !(pdf > 0.0) {
+            if pdf.is_nan() || pdf <= 0.0 {
                 return None;
             }
             s.weight = finite_or_zero(self.eval(ctx, h, s.wi) / pdf);
