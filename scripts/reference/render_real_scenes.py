@@ -27,6 +27,7 @@ TEST_SPP = 64  # the sample count of crates/scene/tests/real_scenes_mitsuba.rs
 SCENES = {
     "thindielectric_water_matpreview": (360, 270, 600, 450),
     "directional_floating_sphere": None,
+    "mask_leaf": (360, 200, 600, 380),
 }
 
 

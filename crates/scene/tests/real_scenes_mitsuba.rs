@@ -44,6 +44,7 @@ const SCENES: &[Compared] = &[
         ),
     ),
     ("directional_floating_sphere", None, None),
+    ("mask_leaf", Some([360, 200, 600, 380]), None),
 ];
 
 fn read(path: &std::path::Path) -> Image {
