@@ -342,6 +342,10 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
             validate_material(&b.first)?;
             validate_material(&b.second)
         }
+        Bsdf::NormalMap(m) => {
+            check_texture("normalmap", &m.normalmap)?;
+            validate_material(&m.nested)
+        }
     }
 }
 

@@ -12,8 +12,8 @@ use glam::{Affine2, Affine3A, Quat, Vec2, Vec3};
 use snell_render::Color;
 use snell_render::bsdf::{
     Blend, Bsdf, BsdfContext, BsdfFlags, Conductor, Diffuse, LocalHit, Mask, MicrofacetType,
-    PLASTIC_EXT_IOR, PLASTIC_INT_IOR, RoughConductor, RoughDielectric, RoughPlastic, Roughness,
-    ThinDielectric, TwoSided,
+    NormalMap, PLASTIC_EXT_IOR, PLASTIC_INT_IOR, RoughConductor, RoughDielectric, RoughPlastic,
+    Roughness, ThinDielectric, TwoSided,
 };
 use snell_render::camera::{Camera, FovAxis};
 use snell_render::film::Filter;
@@ -125,6 +125,29 @@ fn cases() -> Vec<(String, Bsdf, Vec3, Vec2)> {
             )),
             wo,
             inside,
+        ));
+        // A normal map tilted by ~27° (constant), and a textured one (checks of two tilts).
+        v.push((
+            format!("normalmap(roughgold 0.3, tilted) θo={t}"),
+            Bsdf::NormalMap(NormalMap::new(
+                rough_gold(0.3),
+                Texture::Constant(Color::new(0.7, 0.45, 0.9)),
+            )),
+            wo,
+            inside,
+        ));
+        v.push((
+            format!("normalmap(diffuse, checks of tilts @color1) θo={t}"),
+            Bsdf::NormalMap(NormalMap::new(
+                diffuse(0.6),
+                Texture::Checkerboard {
+                    color0: Color::new(0.5, 0.5, 1.0),
+                    color1: Color::new(0.3, 0.6, 0.85),
+                    to_uv: Affine2::IDENTITY,
+                },
+            )),
+            wo,
+            other,
         ));
         // From the back of a twosided surface inside a mask.
         v.push((
@@ -534,6 +557,58 @@ fn null_follows_mitsubas_path_integrator() {
     assert_eq!(through2, Color::ZERO, "depth 2 through null");
     let through3 = mean_image(&scene(Some((Bsdf::Null, 4.5)), 3), 16);
     close("depth 3 through null", through3, lit, 1e-3);
+}
+
+/// A normal map over a diffuse surface: ρ/π · (wi · n′) where wi is above both the shading normal and
+/// n′ = normalize(2c − 1) and wo above the geometric surface, else 0; the flat map (0.5, 0.5, 1) is the nested BSDF itself.
+#[test]
+fn normalmap_closed_forms() {
+    let ctx = BsdfContext::default();
+    let c = Color::new(0.65, 0.35, 0.8);
+    let np = (2.0 * c - Color::ONE).normalize();
+    let rho = Color::new(0.6, 0.3, 0.25);
+    let nm = Bsdf::NormalMap(NormalMap::new(diffuse(0.6), Texture::Constant(c)));
+    let flat = Bsdf::NormalMap(NormalMap::new(
+        rough_gold(0.2),
+        Texture::Constant(Color::new(0.5, 0.5, 1.0)),
+    ));
+    let gold = rough_gold(0.2);
+    let mut rng = Pcg32::new(12, 1);
+    let mut nonzero = 0;
+    for _ in 0..5000 {
+        let wo = rng.unit_vector();
+        let wi = rng.unit_vector();
+        let h = hit_at(wo, Vec2::new(0.3, 0.3));
+        // snell's diffuse takes the side of `wo` from the geometric normal (here the unperturbed +z);
+        // Mitsuba's from the (perturbed) shading normal.
+        let want = if wi.z > 0.0 && wi.dot(np) > 0.0 && wo.z > 0.0 {
+            rho * (wi.dot(np) / std::f32::consts::PI)
+        } else {
+            Color::ZERO
+        };
+        let got = nm.eval(&ctx, &h, wi);
+        assert!(
+            (got - want).abs().max_element() < 1e-5,
+            "wo {wo} wi {wi}: {got} vs {want}"
+        );
+        if want.max_element() > 0.0 {
+            nonzero += 1;
+        }
+        let (a, b) = (flat.eval(&ctx, &h, wi), gold.eval(&ctx, &h, wi));
+        assert!((a - b).abs().max_element() <= 1e-5 * (1.0 + b.max_element()));
+        let (pa, pb) = (flat.pdf(&ctx, &h, wi), gold.pdf(&ctx, &h, wi));
+        assert!((pa - pb).abs() <= 1e-5 * (1.0 + pb));
+    }
+    assert!(nonzero > 500);
+    // A degenerate map (black: n = (−1, −1, −1) is fine; grey 0.5: n = 0) falls back to the
+    // unperturbed frame and stays finite.
+    let zero = Bsdf::NormalMap(NormalMap::new(
+        diffuse(0.6),
+        Texture::Constant(Color::splat(0.5)),
+    ));
+    let h = hit_at(dir(20.0, 0.0), Vec2::ZERO);
+    let f = zero.eval(&ctx, &h, dir(30.0, 2.0));
+    assert!(f.is_finite() && f.max_element() > 0.0);
 }
 
 /// Opacities and weights outside [0, 1] or not finite are rejected by the scene builder.

@@ -1,5 +1,5 @@
-//! The loader's BSDFs made of other BSDFs: `null`, `mask` and `blendbsdf` (Mitsuba 3.9's
-//! `null.cpp`, `mask.cpp`, `blendbsdf.cpp`). A child module of `build` so that it shares the
+//! The loader's BSDFs made of other BSDFs: `null`, `mask`, `blendbsdf` and `normalmap` (Mitsuba
+//! 3.9's `null.cpp`, `mask.cpp`, `blendbsdf.cpp`, `normalmap.cpp`). A child module of `build` so that it shares the
 //! builder's helpers.
 
 use super::Builder;
@@ -7,7 +7,7 @@ use crate::error::SceneError;
 use crate::params::Params;
 use crate::xml::Elem;
 use snell_render::Color;
-use snell_render::bsdf::{Blend, Bsdf, Mask};
+use snell_render::bsdf::{Blend, Bsdf, Mask, NormalMap};
 
 impl<'a> Builder<'a> {
     /// The nested `<bsdf>`s of `e`, built, in the file's order.
@@ -60,5 +60,34 @@ impl<'a> Builder<'a> {
                 message: "bsdf 'blendbsdf' needs two nested <bsdf>s".into(),
             }),
         }
+    }
+}
+
+impl<'a> Builder<'a> {
+    /// `normalmap`: one nested BSDF and the required `normalmap` texture (tangent-space normals
+    /// encoded as (n + 1) / 2; Mitsuba's documentation asks for a bitmap with `raw` set).
+    pub(super) fn normalmap_bsdf(
+        &mut self,
+        e: &'a Elem,
+        p: &Params<'a>,
+    ) -> Result<Bsdf, SceneError> {
+        if !p.has("normalmap") && p.named_object("normalmap").is_none() {
+            return Err(super::missing(p, "normalmap"));
+        }
+        let normalmap = self.texture_param(p, "normalmap", Color::new(0.5, 0.5, 1.0))?;
+        let mut nested = self.nested_bsdfs(p)?;
+        if nested.len() > 1 {
+            return Err(SceneError::Structure {
+                location: nested[1].1.loc.clone(),
+                message: "bsdf 'normalmap' takes one nested <bsdf>".into(),
+            });
+        }
+        let Some((m, _)) = nested.pop() else {
+            return Err(SceneError::Structure {
+                location: e.loc.clone(),
+                message: "bsdf 'normalmap' needs a nested <bsdf>".into(),
+            });
+        };
+        Ok(Bsdf::NormalMap(NormalMap::new(m, normalmap)))
     }
 }

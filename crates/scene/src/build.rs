@@ -62,6 +62,7 @@ plugin_enum!(
         Null = "null",
         Mask = "mask",
         BlendBsdf = "blendbsdf",
+        NormalMap = "normalmap",
     }
 );
 
@@ -817,6 +818,7 @@ impl<'a> Builder<'a> {
             BsdfPlugin::Null => Bsdf::Null,
             BsdfPlugin::Mask => self.mask_bsdf(e, &p)?,
             BsdfPlugin::BlendBsdf => self.blend_bsdf(e, &p)?,
+            BsdfPlugin::NormalMap => self.normalmap_bsdf(e, &p)?,
         };
         p.finish(&mut self.warnings)?;
         Ok(m)

@@ -336,7 +336,7 @@ pub static PLUGINS: &[Plugin] = &[
     later(Bsdf, "plastic", MATERIALS),
     later(Bsdf, "roughplastic", MATERIALS),
     later(Bsdf, "bumpmap", MATERIALS),
-    later(Bsdf, "normalmap", MATERIALS),
+    yes(Bsdf, "normalmap", &[r("normalmap")]),
     yes(Bsdf, "blendbsdf", &[r("weight")]),
     yes(Bsdf, "mask", &[r("opacity")]),
     yes(Bsdf, "null", &[]),

@@ -1,4 +1,4 @@
-//! The loader's `null`, `mask` and `blendbsdf`: what each builds (read back from the scene at a hit),
+//! The loader's `null`, `mask`, `blendbsdf` and `normalmap`: what each builds (read back from the scene at a hit),
 //! their defaults, and their errors with file:line:column.
 
 use glam::Vec3;
@@ -84,6 +84,14 @@ fn null_mask_and_blend_build_what_the_file_says() {
     };
     assert!(matches!(*b.first, Bsdf::Conductor(_)));
     assert!(matches!(&*b.second, Bsdf::Mask(m) if matches!(*m.nested, Bsdf::Conductor(_))));
+
+    let Bsdf::NormalMap(n) = load(
+        r#"<bsdf type="normalmap"><rgb name="normalmap" value="0.6, 0.5, 0.9"/><bsdf type="diffuse"/></bsdf>"#,
+    ) else {
+        panic!("not a normalmap")
+    };
+    assert!(matches!(n.normalmap, Texture::Constant(c) if c == Color::new(0.6, 0.5, 0.9)));
+    assert!(matches!(*n.nested, Bsdf::Diffuse(_)));
 }
 
 #[test]
@@ -114,4 +122,8 @@ fn errors_name_the_place() {
     check(&e, 3, 40, &["'opacty'", "opacity"]);
     let e = err(r#"<bsdf type="null"><float name="opacity" value="0.5"/></bsdf>"#);
     check(&e, 3, 40, &["'opacity'"]);
+    let e = err(r#"<bsdf type="normalmap"><bsdf type="diffuse"/></bsdf>"#);
+    check(&e, 3, 22, &["normalmap"]);
+    let e = err(r#"<bsdf type="normalmap"><rgb name="normalmap" value="0.5, 0.5, 1"/></bsdf>"#);
+    check(&e, 3, 22, &["'normalmap' needs a nested <bsdf>"]);
 }

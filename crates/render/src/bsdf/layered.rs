@@ -273,3 +273,121 @@ fn scaled(mut s: BsdfSample, w: f32) -> Option<BsdfSample> {
     s.weight *= w;
     (s.weight.max_element() > 0.0).then_some(s)
 }
+
+/// Mitsuba's `normalmap`: the nested BSDF evaluated in a shading frame whose normal is read from a
+/// texture in tangent space, n′ = normalize(2·c − 1) with c the texture's RGB at the hit (x along the
+/// shading frame's `s`, ∂p/∂u, z along its normal), and whose tangent is `s` made orthogonal to n′
+/// (Gram–Schmidt, as Mitsuba's `normalmap.cpp` does with ∂p/∂u; snell's `s` is ∂p/∂u already made
+/// orthogonal to the unperturbed normal). As in Mitsuba, a direction `wi` on different sides of the
+/// unperturbed and the perturbed normal gives nothing (no light leaks through the surface), and the
+/// cosine in `eval` is the perturbed one.
+#[derive(Clone, Debug)]
+pub struct NormalMap {
+    /// The BSDF in the perturbed frame.
+    pub nested: Box<Bsdf>,
+    /// Tangent-space normals, encoded as (n + 1) / 2 (a `raw` bitmap).
+    pub normalmap: Texture,
+}
+
+/// An orthonormal frame in the local shading frame: the perturbed one of a normal map.
+struct Perturbed {
+    s: Vec3,
+    t: Vec3,
+    n: Vec3,
+}
+
+impl Perturbed {
+    #[inline]
+    fn to_local(&self, v: Vec3) -> Vec3 {
+        Vec3::new(v.dot(self.s), v.dot(self.t), v.dot(self.n))
+    }
+
+    #[inline]
+    fn to_world(&self, v: Vec3) -> Vec3 {
+        v.x * self.s + v.y * self.t + v.z * self.n
+    }
+}
+
+impl NormalMap {
+    /// `nested` with the normals of `normalmap`.
+    pub fn new(nested: Bsdf, normalmap: Texture) -> Self {
+        NormalMap {
+            nested: Box::new(nested),
+            normalmap,
+        }
+    }
+
+    /// The perturbed frame at `uv`; the unperturbed one where the texture's normal is degenerate
+    /// (zero, not finite, or along the tangent).
+    #[inline]
+    fn frame(&self, uv: Vec2) -> Perturbed {
+        let n = (2.0 * self.normalmap.eval(uv) - Color::ONE).normalize_or_zero();
+        let s = (Vec3::X - n * n.x).normalize_or_zero();
+        if n == Vec3::ZERO || s == Vec3::ZERO || !n.is_finite() {
+            return Perturbed {
+                s: Vec3::X,
+                t: Vec3::Y,
+                n: Vec3::Z,
+            };
+        }
+        Perturbed {
+            s,
+            t: n.cross(s),
+            n,
+        }
+    }
+
+    #[inline]
+    fn perturbed_hit(f: &Perturbed, h: &LocalHit) -> LocalHit {
+        LocalHit {
+            wo: f.to_local(h.wo),
+            ng: f.to_local(h.ng),
+            uv: h.uv,
+        }
+    }
+
+    #[inline]
+    pub(super) fn flags(&self) -> BsdfFlags {
+        self.nested.flags()
+    }
+
+    #[inline]
+    pub(super) fn sample(
+        &self,
+        ctx: &BsdfContext,
+        h: &LocalHit,
+        u1: f32,
+        u2: Vec2,
+    ) -> Option<BsdfSample> {
+        let f = self.frame(h.uv);
+        let mut s = self
+            .nested
+            .sample(ctx, &Self::perturbed_hit(&f, h), u1, u2)?;
+        let wi = f.to_world(s.wi);
+        if wi.z * s.wi.z <= 0.0 {
+            return None;
+        }
+        s.wi = wi;
+        Some(s)
+    }
+
+    #[inline]
+    pub(super) fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
+        let f = self.frame(h.uv);
+        let wp = f.to_local(wi);
+        if wi.z * wp.z <= 0.0 {
+            return Color::ZERO;
+        }
+        self.nested.eval(ctx, &Self::perturbed_hit(&f, h), wp)
+    }
+
+    #[inline]
+    pub(super) fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
+        let f = self.frame(h.uv);
+        let wp = f.to_local(wi);
+        if wi.z * wp.z <= 0.0 {
+            return 0.0;
+        }
+        self.nested.pdf(ctx, &Self::perturbed_hit(&f, h), wp)
+    }
+}

@@ -52,7 +52,7 @@ mod twosided;
 pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
-pub use layered::{Blend, Mask};
+pub use layered::{Blend, Mask, NormalMap};
 pub use microfacet::{MicrofacetDistribution, MicrofacetType, Roughness};
 pub use plastic::{PLASTIC_EXT_IOR, PLASTIC_INT_IOR, Plastic, fresnel_diffuse_reflectance};
 pub use roughconductor::RoughConductor;
@@ -349,6 +349,8 @@ pub enum Bsdf {
     Mask(Mask),
     /// Mitsuba's `blendbsdf`: a (textured) mix of two BSDFs.
     Blend(Blend),
+    /// Mitsuba's `normalmap`: the nested BSDF in a shading frame whose normal comes from a texture.
+    NormalMap(NormalMap),
 }
 
 impl Bsdf {
@@ -371,6 +373,7 @@ impl Bsdf {
             Bsdf::Null => BsdfFlags::NULL,
             Bsdf::Mask(m) => m.flags(),
             Bsdf::Blend(m) => m.flags(),
+            Bsdf::NormalMap(m) => m.flags(),
         }
     }
 
@@ -392,6 +395,7 @@ impl Bsdf {
             Bsdf::Null => layered::sample_null(ctx, h),
             Bsdf::Mask(m) => m.sample(ctx, h, u1, u2),
             Bsdf::Blend(m) => m.sample(ctx, h, u1, u2),
+            Bsdf::NormalMap(m) => m.sample(ctx, h, u1, u2),
         }
     }
 
@@ -409,6 +413,7 @@ impl Bsdf {
             Bsdf::Null => Color::ZERO,
             Bsdf::Mask(m) => m.eval(ctx, h, wi),
             Bsdf::Blend(m) => m.eval(ctx, h, wi),
+            Bsdf::NormalMap(m) => m.eval(ctx, h, wi),
         }
     }
 
@@ -426,6 +431,7 @@ impl Bsdf {
             Bsdf::Null => 0.0,
             Bsdf::Mask(m) => m.pdf(ctx, h, wi),
             Bsdf::Blend(m) => m.pdf(ctx, h, wi),
+            Bsdf::NormalMap(m) => m.pdf(ctx, h, wi),
         }
     }
 }
