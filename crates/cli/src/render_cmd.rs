@@ -50,6 +50,10 @@ pub struct RenderArgs {
     /// `$name` in the scene file (as `mitsuba -D`). Repeatable.
     #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = snell_scene::parse_define)]
     pub define: Vec<(String, String)>,
+    /// Film size `W,H` replacing the scene's film `width` and `height` (a preview): the field of
+    /// view follows the new aspect ratio as Mitsuba's `fov_axis` says. Needs a scene file.
+    #[arg(long, value_name = "W,H", value_parser = parse_res)]
+    pub res: Option<(u32, u32)>,
     /// Render only the half-open pixel window [x0, x1) × [y0, y1), given as `x0,y0,x1,y1`.
     #[arg(long, value_parser = parse_crop)]
     pub crop: Option<[u32; 4]>,
@@ -92,6 +96,18 @@ fn parse_crop(s: &str) -> Result<[u32; 4], String> {
     }
 }
 
+fn parse_res(s: &str) -> Result<(u32, u32), String> {
+    let max = snell_render::camera::MAX_RESOLUTION;
+    let v: Vec<&str> = s.split(',').map(str::trim).collect();
+    let nums: Option<Vec<u32>> = v.iter().map(|x| x.parse().ok()).collect();
+    match nums.as_deref() {
+        Some(&[w, h]) if (1..=max).contains(&w) && (1..=max).contains(&h) => Ok((w, h)),
+        _ => Err(format!(
+            "'{s}' is not a film size; expected W,H (two whole numbers, each 1 ..= {max})"
+        )),
+    }
+}
+
 fn parse_samples(s: &str) -> Result<Range<u32>, String> {
     let bad = || {
         format!("'{s}' is not a sample range; expected a..b with whole numbers a < b (half-open)")
@@ -106,9 +122,18 @@ fn parse_samples(s: &str) -> Result<Range<u32>, String> {
 
 /// Loads the scene to render: the built-in showcase, or a Mitsuba 3 XML scene file (with the `-D`
 /// definitions). The loader's warnings go to stderr; its errors are bad input (exit code 2).
-fn load_scene(path: Option<&Path>, defines: &[(String, String)]) -> Result<Scene> {
+fn load_scene(
+    path: Option<&Path>,
+    defines: &[(String, String)],
+    res: Option<(u32, u32)>,
+) -> Result<Scene> {
     match path {
         None => {
+            if res.is_some() {
+                bail!(BadInput(
+                    "--res: the built-in showcase has a fixed film; give a scene file".into()
+                ));
+            }
             if let Some((name, _)) = defines.first() {
                 bail!(BadInput(format!(
                     "-D {name}=...: the built-in showcase has no parameters; give a scene file"
@@ -117,8 +142,12 @@ fn load_scene(path: Option<&Path>, defines: &[(String, String)]) -> Result<Scene
             snell_render::showcase::showcase().map_err(bad_input)
         }
         Some(p) => {
-            let (scene, warnings) =
-                snell_scene::load_file(p, defines).map_err(|e| BadInput(e.to_string()))?;
+            let (scene, warnings) = snell_scene::load_file_with(
+                p,
+                defines,
+                &snell_scene::LoadOptions { resolution: res },
+            )
+            .map_err(|e| BadInput(e.to_string()))?;
             for w in &warnings {
                 eprintln!("warning: {w}");
             }
@@ -155,7 +184,7 @@ fn write_film(film: &Film, path: &Path, exposure: f32) -> Result<()> {
 
 /// Runs `snell render`.
 pub fn run(args: &RenderArgs) -> Result<()> {
-    let scene = load_scene(args.scene.as_deref(), &args.define)?;
+    let scene = load_scene(args.scene.as_deref(), &args.define, args.res)?;
     let output = args
         .output
         .clone()

@@ -70,3 +70,40 @@ fn a_bad_scene_exits_2_with_its_location() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// `--res W,H` replaces the film size (the scene's `res` default is 320), the direct integrator is
+/// named in the summary, and a malformed size or `--res` on the showcase is refused.
+#[test]
+fn res_overrides_the_film_size() {
+    let out = tmp("res.exr");
+    let o = snell()
+        .args(["render"])
+        .arg(scenes().join("glass_sphere.xml"))
+        .args([
+            "--res",
+            "20,12",
+            "--spp",
+            "2",
+            "--integrator",
+            "direct",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.contains("(20x12, 2 spp, direct)"), "{stdout}");
+    for bad in ["20", "0,12", "20,x", "20,12,3"] {
+        let o = snell()
+            .args(["render"])
+            .arg(scenes().join("glass_sphere.xml"))
+            .args(["--res", bad])
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "--res {bad} was accepted");
+    }
+    let o = snell().args(["render", "--res", "20,12"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--res"));
+}

@@ -126,6 +126,8 @@ pub(crate) struct Builder<'a> {
     camera_seen: bool,
     integrator_seen: bool,
     settings: RenderSettings,
+    /// A film size that replaces every film's `width` and `height` (`snell render --res`).
+    resolution: Option<(u32, u32)>,
 }
 
 fn render_err(loc: &Location) -> impl Fn(snell_render::RenderError) -> SceneError + '_ {
@@ -227,7 +229,16 @@ impl<'a> Builder<'a> {
                 spp: 4,
                 ..RenderSettings::default()
             },
+            resolution: None,
         }
+    }
+
+    /// Replaces every film's `width` and `height` by `resolution` (the file's values are still
+    /// checked), as if the file said so: the field of view is then derived for the new aspect ratio
+    /// as Mitsuba derives it (`fov_axis`).
+    pub fn with_resolution(mut self, resolution: Option<(u32, u32)>) -> Self {
+        self.resolution = resolution;
+        self
     }
 
     fn params(&self, e: &'a Elem, spec: &'static Plugin) -> Result<Params<'a>, SceneError> {
@@ -506,8 +517,8 @@ impl<'a> Builder<'a> {
         let spec = plugin_type(e)?;
         let p = self.params(e, spec)?;
         let side = |name: &'static str, d: i64| p.int(name, d, 1..=i64::from(MAX_RESOLUTION));
-        let w = side("width", 768)? as u32;
-        let h = side("height", 576)? as u32;
+        let (w, h) = (side("width", 768)? as u32, side("height", 576)? as u32);
+        let (w, h) = self.resolution.unwrap_or((w, h));
         let filters = p.objects("rfilter");
         if let Some(f) = filters.get(1) {
             return Err(SceneError::Structure {

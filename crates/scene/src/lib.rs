@@ -103,10 +103,13 @@ fn build(
     name: String,
     mut warnings: Vec<Warning>,
     resolver: Resolver,
+    options: &LoadOptions,
 ) -> Result<(Scene, Vec<Warning>), SceneError> {
     let mut ids = HashMap::new();
     collect_ids(&root, &mut ids)?;
-    let (built, w) = build::Builder::new(name, &ids, resolver).scene(&root)?;
+    let (built, w) = build::Builder::new(name, &ids, resolver)
+        .with_resolution(options.resolution)
+        .scene(&root)?;
     warnings.extend(w);
     Ok((built.scene, merge_warnings(warnings)))
 }
@@ -155,6 +158,24 @@ pub fn load_file(
     path: impl AsRef<Path>,
     defines: &[(String, String)],
 ) -> Result<(Scene, Vec<Warning>), SceneError> {
+    load_file_with(path, defines, &LoadOptions::default())
+}
+
+/// Changes to a scene that the loader applies as if the file said so.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// Film width and height replacing every film's `width` and `height` (`snell render --res`, for
+    /// previews): the camera's field of view follows the new aspect ratio as in Mitsuba
+    /// (`fov_axis`). Each side must be 1 ..= 32768, as the film's own values.
+    pub resolution: Option<(u32, u32)>,
+}
+
+/// [`load_file`] with [`LoadOptions`].
+pub fn load_file_with(
+    path: impl AsRef<Path>,
+    defines: &[(String, String)],
+    options: &LoadOptions,
+) -> Result<(Scene, Vec<Warning>), SceneError> {
     let path = path.as_ref();
     let mut reader = xml::Reader::new(defines);
     let (root, resolver) = reader.read_file(path, None, &Resolver::default())?;
@@ -164,7 +185,13 @@ pub fn load_file(
         .and_then(|s| s.to_str())
         .unwrap_or("scene")
         .to_string();
-    build(root, name, std::mem::take(&mut reader.warnings), resolver)
+    build(
+        root,
+        name,
+        std::mem::take(&mut reader.warnings),
+        resolver,
+        options,
+    )
 }
 
 /// Loads a scene from a string. `file` names it in messages (and gives the scene its name);
@@ -186,7 +213,13 @@ pub fn load_str(
         .and_then(|s| s.to_str())
         .unwrap_or("scene")
         .to_string();
-    build(root, name, std::mem::take(&mut reader.warnings), resolver)
+    build(
+        root,
+        name,
+        std::mem::take(&mut reader.warnings),
+        resolver,
+        &LoadOptions::default(),
+    )
 }
 
 /// Parses a `-D` argument `name=value`.

@@ -224,3 +224,34 @@ fn emitters() {
         Vec3::ONE
     ));
 }
+
+/// `LoadOptions::resolution` loads a scene as if its film said that width and height: the camera is
+/// the one built from the edited file, the field of view following the new aspect (`fov_axis`).
+#[test]
+fn resolution_option_is_the_edited_film() {
+    let file = |w: u32, h: u32| {
+        format!(
+            "<scene version=\"3.0.0\"><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>\
+             <string name=\"fov_axis\" value=\"smaller\"/><film type=\"hdrfilm\">\
+             <integer name=\"width\" value=\"{w}\"/><integer name=\"height\" value=\"{h}\"/></film></sensor></scene>"
+        )
+    };
+    let dir = std::env::temp_dir().join(format!("snell-scene-res-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("res.xml");
+    std::fs::write(&path, file(64, 32)).unwrap();
+    let options = snell_scene::LoadOptions {
+        resolution: Some((30, 60)),
+    };
+    let (s, _) = snell_scene::load_file_with(&path, &[], &options).unwrap();
+    let (edited, _) = load_str(&file(30, 60), "t.xml", &dir, &[]).unwrap();
+    let (original, _) = load_str(&file(64, 32), "t.xml", &dir, &[]).unwrap();
+    let cam = |s: &snell_render::scene::Scene| {
+        let c = &s.camera;
+        (c.width(), c.height(), c.x_fov_deg())
+    };
+    assert_eq!(cam(&s), cam(&edited));
+    assert_eq!(cam(&s).0, 30);
+    // Portrait: the smaller axis is now x, so the 40° apply across; in landscape they applied down.
+    assert!((cam(&s).2 - 40.0).abs() < 1e-4 && cam(&original).2 > 41.0);
+}
