@@ -519,6 +519,29 @@ impl<'a> Builder<'a> {
         let side = |name: &'static str, d: i64| p.int(name, d, 1..=i64::from(MAX_RESOLUTION));
         let (w, h) = (side("width", 768)? as u32, side("height", 576)? as u32);
         let (w, h) = self.resolution.unwrap_or((w, h));
+        // Mitsuba's film crop: `crop_width/height` default to the film's size, the offsets to 0,
+        // and the window must lie inside the film ("Invalid crop window specification!").
+        let max = i64::from(MAX_RESOLUTION);
+        let cw = p.int("crop_width", i64::from(w), 1..=max)? as u32;
+        let ch = p.int("crop_height", i64::from(h), 1..=max)? as u32;
+        let cx = p.int("crop_offset_x", 0, 0..=max)? as u32;
+        let cy = p.int("crop_offset_y", 0, 0..=max)? as u32;
+        if cx + cw > w || cy + ch > h {
+            let name = if cx + cw > w {
+                "crop_width"
+            } else {
+                "crop_height"
+            };
+            return Err(SceneError::BadValue {
+                location: p.loc_of(name),
+                what: "film crop window".into(),
+                found: format!("offset ({cx}, {cy}) + size {cw}×{ch}"),
+                expected: format!("a window inside the {w}×{h} film"),
+            });
+        }
+        if (cx, cy, cw, ch) != (0, 0, w, h) {
+            self.settings.crop = Some([cx, cy, cx + cw, cy + ch]);
+        }
         let filters = p.objects("rfilter");
         if let Some(f) = filters.get(1) {
             return Err(SceneError::Structure {

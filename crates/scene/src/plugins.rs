@@ -465,10 +465,9 @@ pub static PLUGINS: &[Plugin] = &[
     later(Sensor, "batch", RENDERER),
     later(Sensor, "flat_sensor", "Mitsuba's Python ray loader sensor"),
     // ----- films
-    partly(
+    yes(
         Film,
         "hdrfilm",
-        "crop_offset_x/y and crop_width/height",
         &[
             r("width"),
             r("height"),
@@ -484,10 +483,10 @@ pub static PLUGINS: &[Plugin] = &[
             ),
             warn("compensate", "snell accumulates exactly (fixed point)"),
             warn("banner", "snell draws no banner"),
-            not_yet("crop_offset_x", "film crops (use `snell render --crop`)"),
-            not_yet("crop_offset_y", "film crops (use `snell render --crop`)"),
-            not_yet("crop_width", "film crops (use `snell render --crop`)"),
-            not_yet("crop_height", "film crops (use `snell render --crop`)"),
+            r("crop_offset_x"),
+            r("crop_offset_y"),
+            r("crop_width"),
+            r("crop_height"),
         ],
     ),
     later(Film, "specfilm", "a spectral mode"),

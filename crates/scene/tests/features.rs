@@ -255,3 +255,35 @@ fn resolution_option_is_the_edited_film() {
     // Portrait: the smaller axis is now x, so the 40° apply across; in landscape they applied down.
     assert!((cam(&s).2 - 40.0).abs() < 1e-4 && cam(&original).2 > 41.0);
 }
+
+/// Mitsuba's film crop becomes the render's crop window; a window outside the film is an error at
+/// the offending parameter.
+#[test]
+fn film_crop_window() {
+    let film = |extra: &str| {
+        format!(
+            "<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\">\
+             <integer name=\"width\" value=\"40\"/><integer name=\"height\" value=\"30\"/>{extra}\
+             </film></sensor></scene>"
+        )
+    };
+    let load = |x: &str| load_str(&film(x), "t.xml", std::env::temp_dir(), &[]);
+    assert_eq!(load("").unwrap().0.settings.crop, None);
+    let (s, _) = load(
+        r#"<integer name="crop_offset_x" value="5"/><integer name="crop_offset_y" value="2"/>
+           <integer name="crop_width" value="10"/><integer name="crop_height" value="28"/>"#,
+    )
+    .unwrap();
+    assert_eq!(s.settings.crop, Some([5, 2, 15, 30]));
+    let (s, _) =
+        load(r#"<integer name="crop_offset_x" value="39"/><integer name="crop_width" value="1"/>"#)
+            .unwrap();
+    assert_eq!(s.settings.crop, Some([39, 0, 40, 30]));
+    let e = load(
+        r#"<integer name="crop_offset_y" value="3"/><integer name="crop_height" value="28"/>"#,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("crop window") && e.contains("t.xml:1:"), "{e}");
+    assert!(load(r#"<integer name="crop_width" value="0"/>"#).is_err());
+}

@@ -367,10 +367,10 @@ fn the_table_separates_not_yet_from_unknown() {
         "{e}"
     );
     // A valid Mitsuba parameter snell cannot honour yet, and a name Mitsuba lacks.
-    let xml = r#"<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm"><integer name="crop_width" value="4"/></film></sensor></scene>"#;
+    let xml = r#"<scene version="3.0.0"><sensor type="perspective"><spectrum name="srf" value="1"/></sensor></scene>"#;
     let e = load_str(xml, "t.xml", ".", &[]).err().unwrap();
     assert!(
-        matches!(e, SceneError::Unsupported { .. }) && e.to_string().contains("crop_width"),
+        matches!(e, SceneError::Unsupported { .. }) && e.to_string().contains("srf"),
         "{e}"
     );
     let e = err(r#"<shape type="sphere"><float name="radiuss" value="1"/></shape>"#);
