@@ -137,6 +137,8 @@ impl SceneBuilder {
             }
             Light::Constant { radiance } => check_color("constant radiance", *radiance)?,
             Light::EnvMap(_) => {}
+            // Validated by `Spot::new`.
+            Light::Spot(_) => {}
         }
         let light = match light {
             Light::Directional {

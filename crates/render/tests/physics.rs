@@ -584,3 +584,41 @@ fn twosided_diffuse_back_is_lit_under_both_integrators() {
         }
     }
 }
+
+/// A spot light (Mitsuba's `spot`) a height h above a Lambertian floor, pointing down, lights the
+/// point below it like a point light of its intensity, ρ/π · I/h²; tilted so that point lies in the
+/// transition, by the falloff (cutoff − θ)/(cutoff − beam); tilted past the cutoff, not at all.
+#[test]
+fn spot_light_lights_a_floor_like_its_closed_form() {
+    use snell_render::light::Spot;
+    let (rho, intensity, h) = (0.5f32, 4.0f32, 2.0f32);
+    let on_axis = rho * std::f32::consts::FRAC_1_PI * intensity / (h * h);
+    let cam = camera(Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, Vec3::Z, 0.5, 8);
+    // (tilt of the spot's axis from straight down, expected falloff) for cutoff 30°, beam 10°.
+    for (tilt_deg, falloff) in [(0.0f32, 1.0f32), (5.0, 1.0), (20.0, 0.5), (35.0, 0.0)] {
+        for integrator in DIRECT_ONLY {
+            let mut b = SceneBuilder::new("floor under a spot");
+            let floor = b
+                .material(Bsdf::Diffuse(Diffuse::new(Color::splat(rho))))
+                .unwrap();
+            b.shape(rect(Vec3::ZERO, Vec3::Y, 10.0), floor).unwrap();
+            // Local +z turned to −y, then tilted about z.
+            let tw = Affine3A::from_translation(Vec3::new(0.0, h, 0.0))
+                * Affine3A::from_rotation_z(tilt_deg.to_radians())
+                * Affine3A::from_rotation_x(std::f32::consts::FRAC_PI_2);
+            let spot = Spot::new(tw, Color::splat(intensity), 30.0, 10.0).unwrap();
+            b.light(Light::Spot(spot)).unwrap();
+            b.camera(cam.clone());
+            b.integrator(integrator);
+            let m = mean(&render(&b.build().unwrap(), 4));
+            let want = on_axis * falloff;
+            for c in m.to_array() {
+                assert!(
+                    (c - want).abs() <= 0.01 * on_axis,
+                    "{} tilt {tilt_deg}°: floor reads {c}, expected {want}",
+                    integrator.name()
+                );
+            }
+        }
+    }
+}

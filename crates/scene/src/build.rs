@@ -15,7 +15,7 @@ use snell_render::core::image::Image;
 use snell_render::film::Filter;
 use snell_render::integrator::Integrator;
 use snell_render::io::{read_exr_rgb, read_image_rgb};
-use snell_render::light::{EnvMap, Light};
+use snell_render::light::{EnvMap, Light, Spot};
 use snell_render::render::{MAX_SPP, RenderSettings};
 use snell_render::scene::{Scene, SceneBuilder};
 use snell_render::shape::Shape;
@@ -98,6 +98,7 @@ plugin_enum!(
         Point = "point",
         Directional = "directional",
         EnvMap = "envmap",
+        Spot = "spot",
     }
 );
 
@@ -1237,6 +1238,24 @@ impl<'a> Builder<'a> {
                 let tw = p.transform("to_world")?;
                 let image = self.image(&file, false, &loc, "envmap")?;
                 Light::EnvMap(EnvMap::new(image, tw, scale).map_err(render_err(&e.loc))?)
+            }
+            // Mitsuba's spot: cutoff_angle 20°, beam_width ¾ of it, shining along to_world's +z.
+            EmitterPlugin::Spot => {
+                let cutoff = p.float_checked(
+                    "cutoff_angle",
+                    20.0,
+                    |a| a > 0.0 && a < 90.0,
+                    "an angle in (0°, 90°)",
+                )?;
+                let beam = p.float_checked(
+                    "beam_width",
+                    cutoff * 0.75,
+                    |b| b > 0.0 && b <= cutoff,
+                    "an angle in (0°, cutoff_angle]",
+                )?;
+                let intensity = p.color("intensity", Color::ONE, Role::Emission)?;
+                let tw = p.transform("to_world")?;
+                Light::Spot(Spot::new(tw, intensity, cutoff, beam).map_err(render_err(&e.loc))?)
             }
         };
         p.finish(&mut self.warnings)?;

@@ -287,3 +287,41 @@ fn film_crop_window() {
     assert!(e.contains("crop window") && e.contains("t.xml:1:"), "{e}");
     assert!(load(r#"<integer name="crop_width" value="0"/>"#).is_err());
 }
+
+/// `spot` with Mitsuba's defaults (cutoff 20°, beam ¾ of it) shines along to_world's +z; a beam
+/// wider than the cutoff and a projected texture are refused.
+#[test]
+fn spot_emitter() {
+    let (s, _) = load_str(
+        &format!(
+            "<scene version=\"3.0.0\">{SENSOR}<emitter type=\"spot\"><rgb name=\"intensity\" value=\"3\"/>\
+             <transform name=\"to_world\"><lookat origin=\"0, 4, 0\" target=\"0, 0, 0\" up=\"0, 0, 1\"/></transform></emitter></scene>"
+        ),
+        "t.xml",
+        std::env::temp_dir(),
+        &[],
+    )
+    .unwrap();
+    let Light::Spot(spot) = &s.lights()[0] else {
+        panic!()
+    };
+    assert!(close(spot.position(), Vec3::new(0.0, 4.0, 0.0)));
+    let at = |deg: f32| {
+        let t = deg.to_radians();
+        spot.intensity(Vec3::new(t.sin(), -t.cos(), 0.0))
+    };
+    assert!(close(at(0.0), Vec3::splat(3.0)) && close(at(14.9), Vec3::splat(3.0)));
+    assert!(close(at(17.5), Vec3::splat(1.5)) && at(20.5) == Vec3::ZERO);
+    for bad in [
+        r#"<float name="cutoff_angle" value="10"/><float name="beam_width" value="12"/>"#,
+        r#"<texture name="texture" type="bitmap"><string name="filename" value="x.png"/></texture>"#,
+    ] {
+        let xml = format!(
+            "<scene version=\"3.0.0\">{SENSOR}<emitter type=\"spot\">{bad}</emitter></scene>"
+        );
+        assert!(
+            load_str(&xml, "t.xml", std::env::temp_dir(), &[]).is_err(),
+            "{bad}"
+        );
+    }
+}

@@ -1,13 +1,16 @@
-//! Lights: point, directional, area (any shape can emit), a constant environment and an
+//! Lights: point, spot, directional, area (any shape can emit), a constant environment and an
 //! equirectangular environment map, with Mitsuba 3's parameters and conventions.
 //!
-//! Files: `mod.rs` the [`Light`] interface; `envmap.rs` the environment map; `cone.rs` sampling the cone
+//! Files: `mod.rs` the [`Light`] interface; `envmap.rs` the environment map; `spot.rs` the spot
+//! light's falloff; `cone.rs` sampling the cone
 //! a spherical emitter subtends. Must not know: materials, integrators, files.
 
 mod cone;
 mod envmap;
+mod spot;
 
 pub use envmap::EnvMap;
+pub use spot::Spot;
 
 use crate::Color;
 use crate::sampling::{uniform_sphere, uniform_sphere_pdf};
@@ -46,6 +49,8 @@ pub enum Light {
     },
     /// An equirectangular environment map, Mitsuba's `envmap`.
     EnvMap(EnvMap),
+    /// A point light shining into a cone, Mitsuba's `spot`.
+    Spot(Spot),
 }
 
 /// A direction towards a light, chosen by [`Light::sample`].
@@ -59,7 +64,7 @@ pub struct LightSample {
     pub radiance: Color,
     /// Solid-angle pdf of `wi`; 1 for delta lights.
     pub pdf: f32,
-    /// True for point and directional lights: they cannot be hit by a ray, so no MIS.
+    /// True for point, spot and directional lights: they cannot be hit by a ray, so no MIS.
     pub delta: bool,
 }
 
@@ -69,7 +74,10 @@ impl Light {
     pub fn is_environment(&self) -> bool {
         match self {
             Light::Constant { .. } | Light::EnvMap(_) => true,
-            Light::Point { .. } | Light::Directional { .. } | Light::Area { .. } => false,
+            Light::Point { .. }
+            | Light::Directional { .. }
+            | Light::Area { .. }
+            | Light::Spot(_) => false,
         }
     }
 
@@ -79,7 +87,10 @@ impl Light {
         match self {
             Light::Constant { radiance } => *radiance,
             Light::EnvMap(m) => m.eval(dir),
-            Light::Point { .. } | Light::Directional { .. } | Light::Area { .. } => Color::ZERO,
+            Light::Point { .. }
+            | Light::Directional { .. }
+            | Light::Area { .. }
+            | Light::Spot(_) => Color::ZERO,
         }
     }
 
@@ -89,7 +100,10 @@ impl Light {
         match self {
             Light::Constant { .. } => uniform_sphere_pdf(),
             Light::EnvMap(m) => m.pdf(dir),
-            Light::Point { .. } | Light::Directional { .. } | Light::Area { .. } => 0.0,
+            Light::Point { .. }
+            | Light::Directional { .. }
+            | Light::Area { .. }
+            | Light::Spot(_) => 0.0,
         }
     }
 
@@ -111,6 +125,25 @@ impl Light {
                     wi: to / d2.sqrt(),
                     point: Some(*position),
                     radiance: *intensity / d2,
+                    pdf: 1.0,
+                    delta: true,
+                })
+            }
+            Light::Spot(spot) => {
+                let to = spot.position() - p;
+                let d2 = to.length_squared();
+                if !(d2 > 0.0 && d2.is_finite()) {
+                    return None;
+                }
+                let wi = to / d2.sqrt();
+                let intensity = spot.intensity(-wi);
+                if intensity == Color::ZERO {
+                    return None;
+                }
+                Some(LightSample {
+                    wi,
+                    point: Some(spot.position()),
+                    radiance: intensity / d2,
                     pdf: 1.0,
                     delta: true,
                 })
@@ -191,7 +224,8 @@ impl Light {
             Light::Point { .. }
             | Light::Directional { .. }
             | Light::Constant { .. }
-            | Light::EnvMap(_) => return 0.0,
+            | Light::EnvMap(_)
+            | Light::Spot(_) => return 0.0,
         };
         let Some(s) = shapes.get(*shape as usize) else {
             return 0.0;
