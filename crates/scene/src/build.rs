@@ -1241,6 +1241,13 @@ impl<'a> Builder<'a> {
             }
             // Mitsuba's spot: cutoff_angle 20°, beam_width ¾ of it, shining along to_world's +z.
             EmitterPlugin::Spot => {
+                if let Some(t) = p.named_object("texture") {
+                    return Err(SceneError::Unsupported {
+                        location: t.loc.clone(),
+                        what: "parameter 'texture' of emitter 'spot' (a projected texture)".into(),
+                        hint: None,
+                    });
+                }
                 let cutoff = p.float_checked(
                     "cutoff_angle",
                     20.0,
