@@ -15,7 +15,7 @@ use snell_render::core::image::Image;
 use snell_render::film::Filter;
 use snell_render::integrator::Integrator;
 use snell_render::io::{read_exr_rgb, read_image_rgb};
-use snell_render::light::{EnvMap, Light};
+use snell_render::light::{EnvMap, Light, Spot};
 use snell_render::render::{MAX_SPP, RenderSettings};
 use snell_render::scene::{Scene, SceneBuilder};
 use snell_render::shape::Shape;
@@ -105,6 +105,7 @@ plugin_enum!(
         Point = "point",
         Directional = "directional",
         EnvMap = "envmap",
+        Spot = "spot",
     }
 );
 
@@ -133,6 +134,8 @@ pub(crate) struct Builder<'a> {
     camera_seen: bool,
     integrator_seen: bool,
     settings: RenderSettings,
+    /// A film size that replaces every film's `width` and `height` (`snell render --res`).
+    resolution: Option<(u32, u32)>,
 }
 
 fn render_err(loc: &Location) -> impl Fn(snell_render::RenderError) -> SceneError + '_ {
@@ -234,7 +237,16 @@ impl<'a> Builder<'a> {
                 spp: 4,
                 ..RenderSettings::default()
             },
+            resolution: None,
         }
+    }
+
+    /// Replaces every film's `width` and `height` by `resolution` (the file's values are still
+    /// checked), as if the file said so: the field of view is then derived for the new aspect ratio
+    /// as Mitsuba derives it (`fov_axis`).
+    pub fn with_resolution(mut self, resolution: Option<(u32, u32)>) -> Self {
+        self.resolution = resolution;
+        self
     }
 
     fn params(&self, e: &'a Elem, spec: &'static Plugin) -> Result<Params<'a>, SceneError> {
@@ -513,8 +525,31 @@ impl<'a> Builder<'a> {
         let spec = plugin_type(e)?;
         let p = self.params(e, spec)?;
         let side = |name: &'static str, d: i64| p.int(name, d, 1..=i64::from(MAX_RESOLUTION));
-        let w = side("width", 768)? as u32;
-        let h = side("height", 576)? as u32;
+        let (w, h) = (side("width", 768)? as u32, side("height", 576)? as u32);
+        let (w, h) = self.resolution.unwrap_or((w, h));
+        // Mitsuba's film crop: `crop_width/height` default to the film's size, the offsets to 0,
+        // and the window must lie inside the film ("Invalid crop window specification!").
+        let max = i64::from(MAX_RESOLUTION);
+        let cw = p.int("crop_width", i64::from(w), 1..=max)? as u32;
+        let ch = p.int("crop_height", i64::from(h), 1..=max)? as u32;
+        let cx = p.int("crop_offset_x", 0, 0..=max)? as u32;
+        let cy = p.int("crop_offset_y", 0, 0..=max)? as u32;
+        if cx + cw > w || cy + ch > h {
+            let name = if cx + cw > w {
+                "crop_width"
+            } else {
+                "crop_height"
+            };
+            return Err(SceneError::BadValue {
+                location: p.loc_of(name),
+                what: "film crop window".into(),
+                found: format!("offset ({cx}, {cy}) + size {cw}×{ch}"),
+                expected: format!("a window inside the {w}×{h} film"),
+            });
+        }
+        if (cx, cy, cw, ch) != (0, 0, w, h) {
+            self.settings.crop = Some([cx, cy, cx + cw, cy + ch]);
+        }
         let filters = p.objects("rfilter");
         if let Some(f) = filters.get(1) {
             return Err(SceneError::Structure {
@@ -1215,6 +1250,31 @@ impl<'a> Builder<'a> {
                 let tw = p.transform("to_world")?;
                 let image = self.image(&file, false, &loc, "envmap")?;
                 Light::EnvMap(EnvMap::new(image, tw, scale).map_err(render_err(&e.loc))?)
+            }
+            // Mitsuba's spot: cutoff_angle 20°, beam_width ¾ of it, shining along to_world's +z.
+            EmitterPlugin::Spot => {
+                if let Some(t) = p.named_object("texture") {
+                    return Err(SceneError::Unsupported {
+                        location: t.loc.clone(),
+                        what: "parameter 'texture' of emitter 'spot' (a projected texture)".into(),
+                        hint: None,
+                    });
+                }
+                let cutoff = p.float_checked(
+                    "cutoff_angle",
+                    20.0,
+                    |a| a > 0.0 && a < 90.0,
+                    "an angle in (0°, 90°)",
+                )?;
+                let beam = p.float_checked(
+                    "beam_width",
+                    cutoff * 0.75,
+                    |b| b > 0.0 && b <= cutoff,
+                    "an angle in (0°, cutoff_angle]",
+                )?;
+                let intensity = p.color("intensity", Color::ONE, Role::Emission)?;
+                let tw = p.transform("to_world")?;
+                Light::Spot(Spot::new(tw, intensity, cutoff, beam).map_err(render_err(&e.loc))?)
             }
         };
         p.finish(&mut self.warnings)?;

@@ -224,3 +224,104 @@ fn emitters() {
         Vec3::ONE
     ));
 }
+
+/// `LoadOptions::resolution` loads a scene as if its film said that width and height: the camera is
+/// the one built from the edited file, the field of view following the new aspect (`fov_axis`).
+#[test]
+fn resolution_option_is_the_edited_film() {
+    let file = |w: u32, h: u32| {
+        format!(
+            "<scene version=\"3.0.0\"><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>\
+             <string name=\"fov_axis\" value=\"smaller\"/><film type=\"hdrfilm\">\
+             <integer name=\"width\" value=\"{w}\"/><integer name=\"height\" value=\"{h}\"/></film></sensor></scene>"
+        )
+    };
+    let dir = std::env::temp_dir().join(format!("snell-scene-res-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("res.xml");
+    std::fs::write(&path, file(64, 32)).unwrap();
+    let options = snell_scene::LoadOptions {
+        resolution: Some((30, 60)),
+    };
+    let (s, _) = snell_scene::load_file_with(&path, &[], &options).unwrap();
+    let (edited, _) = load_str(&file(30, 60), "t.xml", &dir, &[]).unwrap();
+    let (original, _) = load_str(&file(64, 32), "t.xml", &dir, &[]).unwrap();
+    let cam = |s: &snell_render::scene::Scene| {
+        let c = &s.camera;
+        (c.width(), c.height(), c.x_fov_deg())
+    };
+    assert_eq!(cam(&s), cam(&edited));
+    assert_eq!(cam(&s).0, 30);
+    // Portrait: the smaller axis is now x, so the 40° apply across; in landscape they applied down.
+    assert!((cam(&s).2 - 40.0).abs() < 1e-4 && cam(&original).2 > 41.0);
+}
+
+/// Mitsuba's film crop becomes the render's crop window; a window outside the film is an error at
+/// the offending parameter.
+#[test]
+fn film_crop_window() {
+    let film = |extra: &str| {
+        format!(
+            "<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\">\
+             <integer name=\"width\" value=\"40\"/><integer name=\"height\" value=\"30\"/>{extra}\
+             </film></sensor></scene>"
+        )
+    };
+    let load = |x: &str| load_str(&film(x), "t.xml", std::env::temp_dir(), &[]);
+    assert_eq!(load("").unwrap().0.settings.crop, None);
+    let (s, _) = load(
+        r#"<integer name="crop_offset_x" value="5"/><integer name="crop_offset_y" value="2"/>
+           <integer name="crop_width" value="10"/><integer name="crop_height" value="28"/>"#,
+    )
+    .unwrap();
+    assert_eq!(s.settings.crop, Some([5, 2, 15, 30]));
+    let (s, _) =
+        load(r#"<integer name="crop_offset_x" value="39"/><integer name="crop_width" value="1"/>"#)
+            .unwrap();
+    assert_eq!(s.settings.crop, Some([39, 0, 40, 30]));
+    let e = load(
+        r#"<integer name="crop_offset_y" value="3"/><integer name="crop_height" value="28"/>"#,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("crop window") && e.contains("t.xml:1:"), "{e}");
+    assert!(load(r#"<integer name="crop_width" value="0"/>"#).is_err());
+}
+
+/// `spot` with Mitsuba's defaults (cutoff 20°, beam ¾ of it) shines along to_world's +z; a beam
+/// wider than the cutoff and a projected texture are refused.
+#[test]
+fn spot_emitter() {
+    let (s, _) = load_str(
+        &format!(
+            "<scene version=\"3.0.0\">{SENSOR}<emitter type=\"spot\"><rgb name=\"intensity\" value=\"3\"/>\
+             <transform name=\"to_world\"><lookat origin=\"0, 4, 0\" target=\"0, 0, 0\" up=\"0, 0, 1\"/></transform></emitter></scene>"
+        ),
+        "t.xml",
+        std::env::temp_dir(),
+        &[],
+    )
+    .unwrap();
+    let Light::Spot(spot) = &s.lights()[0] else {
+        panic!()
+    };
+    assert!(close(spot.position(), Vec3::new(0.0, 4.0, 0.0)));
+    let at = |deg: f32| {
+        let t = deg.to_radians();
+        spot.intensity(Vec3::new(t.sin(), -t.cos(), 0.0))
+    };
+    assert!(close(at(0.0), Vec3::splat(3.0)) && close(at(14.9), Vec3::splat(3.0)));
+    assert!(close(at(17.5), Vec3::splat(1.5)) && at(20.5) == Vec3::ZERO);
+    for bad in [
+        r#"<float name="cutoff_angle" value="10"/><float name="beam_width" value="12"/>"#,
+        r#"<texture name="texture" type="bitmap"><string name="filename" value="x.png"/></texture>"#,
+    ] {
+        let xml = format!(
+            "<scene version=\"3.0.0\">{SENSOR}<emitter type=\"spot\">{bad}</emitter></scene>"
+        );
+        assert!(
+            load_str(&xml, "t.xml", std::env::temp_dir(), &[]).is_err(),
+            "{bad}"
+        );
+    }
+}
