@@ -9,7 +9,7 @@ use crate::xml::Elem;
 use glam::{Affine2, Affine3A, Vec2, Vec3};
 use snell_optics::FresnelModel;
 use snell_render::Color;
-use snell_render::bsdf::{Bsdf, Conductor, Dielectric, Diffuse, ThinDielectric, TwoSided};
+use snell_render::bsdf::{Bsdf, Dielectric, Diffuse, ThinDielectric, TwoSided};
 use snell_render::camera::{Camera, FovAxis, MAX_RESOLUTION};
 use snell_render::core::image::Image;
 use snell_render::film::Filter;
@@ -24,6 +24,9 @@ use snell_render::texture::Texture;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+#[path = "bsdf_rough.rs"]
+mod bsdf_rough;
 
 /// An enum of the plugins of one kind that the loader builds, parsed from the `type` name, so that
 /// every match over them is exhaustive: a plugin added to the table and not here is an internal error
@@ -55,6 +58,10 @@ plugin_enum!(
         Dielectric = "dielectric",
         ThinDielectric = "thindielectric",
         Conductor = "conductor",
+        RoughConductor = "roughconductor",
+        RoughDielectric = "roughdielectric",
+        Plastic = "plastic",
+        RoughPlastic = "roughplastic",
         TwoSided = "twosided",
     }
 );
@@ -732,47 +739,11 @@ impl<'a> Builder<'a> {
                 }
                 Bsdf::ThinDielectric(d)
             }
-            BsdfPlugin::Conductor => {
-                let tint = p.color("specular_reflectance", Color::ONE, Role::Reflectance)?;
-                let eta = p.color_opt("eta", Role::Unbounded)?;
-                let k = p.color_opt("k", Role::Unbounded)?;
-                let material = p.string_opt("material")?;
-                let index = match (eta, k, material) {
-                    (Some(_), _, Some((_, loc))) | (_, Some(_), Some((_, loc))) => {
-                        return Err(SceneError::Structure {
-                            location: loc,
-                            message: "conductor: give either 'material' or 'eta' and 'k', not both"
-                                .into(),
-                        });
-                    }
-                    (Some(eta), Some(k), None) => Some((eta, k)),
-                    (Some(_), None, None) => return Err(missing(&p, "k")),
-                    (None, Some(_), None) => return Err(missing(&p, "eta")),
-                    (None, None, m) => {
-                        let (name, loc) = m.unwrap_or(("none".into(), e.loc.clone()));
-                        if name == "none" {
-                            None
-                        } else {
-                            let (eta, k) = crate::metals::lookup(&name).ok_or_else(|| {
-                                let names = std::iter::once("none")
-                                    .chain(crate::metals::METALS.iter().map(|m| m.0));
-                                SceneError::Unknown {
-                                    location: loc.clone(),
-                                    what: "conductor material".into(),
-                                    suggestions: suggest(&name, names.clone()),
-                                    found: name.clone(),
-                                    accepted: names.map(str::to_string).collect(),
-                                }
-                            })?;
-                            Some((Color::from_array(eta), Color::from_array(k)))
-                        }
-                    }
-                };
-                Bsdf::Conductor(Conductor {
-                    index,
-                    specular_reflectance: tint,
-                })
-            }
+            BsdfPlugin::Conductor => Bsdf::Conductor(bsdf_rough::conductor(&p, e)?),
+            BsdfPlugin::RoughConductor => self.rough_conductor(&p, e)?,
+            BsdfPlugin::RoughDielectric => self.rough_dielectric(&p)?,
+            BsdfPlugin::Plastic => self.plastic(&p)?,
+            BsdfPlugin::RoughPlastic => self.rough_plastic(&p)?,
             BsdfPlugin::TwoSided => {
                 let inner = p.objects("bsdf");
                 let mut sides = Vec::with_capacity(2);
