@@ -27,6 +27,9 @@ TEST_SPP = 64  # the sample count of crates/scene/tests/real_scenes_mitsuba.rs
 SCENES = {
     "thindielectric_water_matpreview": (360, 270, 600, 450),
     "directional_floating_sphere": None,
+    "roughdielectric_matpreview": (360, 270, 600, 450),
+    "roughconductor_aniso_aluminium": (360, 270, 600, 450),
+    "veach_mis_roughconductor": None,
 }
 
 

@@ -26,8 +26,8 @@ const DISTRIBUTIONS: [&str; 2] = ["beckmann", "ggx"];
 /// `k`, and `specular_reflectance`; as `conductor` and `roughconductor` read them.
 pub(super) fn conductor(p: &Params, e: &Elem) -> Result<Conductor, SceneError> {
     let tint = p.color("specular_reflectance", Color::ONE, Role::Reflectance)?;
-    let eta = p.color_opt("eta", Role::Unbounded)?;
-    let k = p.color_opt("k", Role::Unbounded)?;
+    let eta = constant_opt(p, "eta")?;
+    let k = constant_opt(p, "k")?;
     let material = p.string_opt("material")?;
     let index = match (eta, k, material) {
         (Some(_), _, Some((_, loc))) | (_, Some(_), Some((_, loc))) => {
@@ -66,6 +66,21 @@ pub(super) fn conductor(p: &Params, e: &Elem) -> Result<Conductor, SceneError> {
         index,
         specular_reflectance: tint,
     })
+}
+
+/// An unbounded colour (`eta`, `k`) that snell takes only as a constant: a `<texture>` there is
+/// "not supported yet", naming the parameter (Mitsuba accepts one).
+fn constant_opt(p: &Params, name: &'static str) -> Result<Option<Color>, SceneError> {
+    if let Some(o) = p.named_object(name)
+        && o.elem.tag != "spectrum"
+    {
+        return Err(SceneError::Unsupported {
+            location: o.loc.clone(),
+            what: format!("a <{}> for parameter '{name}' of {}", o.elem.tag, p.plugin),
+            hint: Some("give a constant <rgb>, <spectrum> or <float>".into()),
+        });
+    }
+    p.color_opt(name, Role::Unbounded)
 }
 
 /// `distribution`: `beckmann` (the default) or `ggx`.

@@ -89,23 +89,18 @@ fn unknown_plugin_type_suggests_the_nearest() {
 fn unsupported_mitsuba_plugins_are_errors_not_substitutes() {
     for (body, name, col) in [
         (
-            r#"<shape type="sphere"><bsdf type="roughdielectric"/></shape>"#,
-            "roughdielectric",
+            r#"<shape type="sphere"><bsdf type="hair"/></shape>"#,
+            "hair",
             34,
         ),
         (
-            r#"<shape type="sphere"><bsdf type="roughconductor"/></shape>"#,
-            "roughconductor",
+            r#"<shape type="sphere"><bsdf type="measured"/></shape>"#,
+            "measured",
             34,
         ),
         (
-            r#"<shape type="sphere"><bsdf type="plastic"/></shape>"#,
-            "plastic",
-            34,
-        ),
-        (
-            r#"<shape type="sphere"><bsdf type="roughplastic"/></shape>"#,
-            "roughplastic",
+            r#"<shape type="sphere"><bsdf type="pplastic"/></shape>"#,
+            "pplastic",
             34,
         ),
         (r#"<shape type="cylinder"/>"#, "cylinder", 14),
@@ -431,4 +426,99 @@ fn defaults_and_defines() {
     .err()
     .unwrap();
     assert!(e.to_string().contains("'x'"), "{e}");
+}
+
+/// A `<shape>` on line 3 with `bsdf` as its material.
+fn bsdf_scene(bsdf: &str) -> String {
+    scene(&format!(r#"<shape type="sphere">{bsdf}</shape>"#))
+}
+
+#[test]
+fn microfacet_bsdfs_reject_bad_values_with_their_place() {
+    // Prefix `<shape type="sphere">` is 21 characters: the bsdf starts at column 22.
+    let e = err(&bsdf_scene(
+        r#"<bsdf type="roughconductor"><string name="distribution" value="phong"/></bsdf>"#,
+    ));
+    assert!(matches!(e, SceneError::Unknown { .. }), "{e}");
+    check(
+        &e,
+        3,
+        85,
+        &["microfacet distribution", "'phong'", "beckmann", "ggx"],
+    );
+    let e = err(&bsdf_scene(
+        r#"<bsdf type="roughdielectric"><float name="alpha" value="-0.1"/></bsdf>"#,
+    ));
+    assert!(matches!(e, SceneError::BadValue { .. }), "{e}");
+    check(&e, 3, 51, &["'alpha'", "-0.1", "≥ 0"]);
+    // alpha with alpha_u/alpha_v, and alpha_u alone: Mitsuba rejects both.
+    let e = err(&bsdf_scene(
+        r#"<bsdf type="roughconductor"><float name="alpha" value="0.1"/><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.3"/></bsdf>"#,
+    ));
+    check(&e, 3, 50, &["either 'alpha' or 'alpha_u' and 'alpha_v'"]);
+    let e = err(&bsdf_scene(
+        r#"<bsdf type="roughconductor"><float name="alpha_u" value="0.2"/></bsdf>"#,
+    ));
+    check(&e, 3, 22, &["needs the parameter 'alpha_v'"]);
+    // Equal indices on a rough boundary (Mitsuba: "must be positive and differ").
+    let e = err(&bsdf_scene(
+        r#"<bsdf type="roughdielectric"><float name="int_ior" value="1.5"/><float name="ext_ior" value="1.5"/></bsdf>"#,
+    ));
+    check(&e, 3, 51, &["'int_ior'", "different from ext_ior"]);
+    let e = err(&bsdf_scene(
+        r#"<bsdf type="roughplastic"><string name="int_ior" value="watr"/></bsdf>"#,
+    ));
+    check(&e, 3, 78, &["'watr'", "water"]);
+    // roughplastic has one constant roughness, as in Mitsuba.
+    let e = err(&bsdf_scene(
+        r#"<bsdf type="roughplastic"><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.2"/></bsdf>"#,
+    ));
+    check(&e, 3, 48, &["anisotropic", "roughplastic"]);
+    let e = err(&bsdf_scene(
+        r#"<bsdf type="roughplastic"><texture name="alpha" type="checkerboard"/></bsdf>"#,
+    ));
+    assert!(matches!(e, SceneError::BadValue { .. }), "{e}");
+    check(&e, 3, 48, &["'alpha'", "<texture>", "a <float>"]);
+    // A parameter of another plugin.
+    let e = err(&bsdf_scene(
+        r#"<bsdf type="plastic"><float name="alpha" value="0.1"/></bsdf>"#,
+    ));
+    assert!(matches!(e, SceneError::Unknown { .. }), "{e}");
+    check(&e, 3, 43, &["'alpha'", "diffuse_reflectance", "nonlinear"]);
+    // Both material and eta.
+    let e = err(&bsdf_scene(
+        r#"<bsdf type="roughconductor"><string name="material" value="Au"/><rgb name="eta" value="0.2"/><rgb name="k" value="3"/></bsdf>"#,
+    ));
+    check(&e, 3, 81, &["either 'material' or 'eta' and 'k'"]);
+    let e = err(&bsdf_scene(
+        r#"<bsdf type="roughconductor"><boolean name="sample_visible" value="yes"/></bsdf>"#,
+    ));
+    assert!(matches!(e, SceneError::BadValue { .. }), "{e}");
+    assert!(e.to_string().contains("true or false"), "{e}");
+}
+
+#[test]
+fn constant_only_tints_are_not_supported_yet_and_name_the_parameter() {
+    for (plugin, param) in [
+        ("roughconductor", "specular_reflectance"),
+        ("roughdielectric", "specular_reflectance"),
+        ("roughdielectric", "specular_transmittance"),
+        ("plastic", "specular_reflectance"),
+        ("roughplastic", "specular_reflectance"),
+        ("roughconductor", "eta"),
+        ("roughconductor", "k"),
+        ("conductor", "eta"),
+    ] {
+        let e = err(&bsdf_scene(&format!(
+            r#"<bsdf type="{plugin}"><texture name="{param}" type="checkerboard"/></bsdf>"#
+        )));
+        assert!(matches!(e, SceneError::Unsupported { .. }), "{plugin}: {e}");
+        let col = 22 + format!(r#"<bsdf type="{plugin}">"#).chars().count() as u32;
+        check(
+            &e,
+            3,
+            col,
+            &[&format!("'{param}'"), plugin, "not supported yet"],
+        );
+    }
 }

@@ -355,15 +355,15 @@ fn spectra_become_mitsubas_rgb_per_role() {
 
 #[test]
 fn the_table_separates_not_yet_from_unknown() {
-    let e = err(r#"<shape type="sphere"><bsdf type="roughplastic"/></shape>"#);
+    let e = err(r#"<shape type="sphere"><bsdf type="pplastic"/></shape>"#);
     assert!(
-        matches!(e, SceneError::Unsupported { .. }) && e.to_string().contains("'roughplastic'"),
+        matches!(e, SceneError::Unsupported { .. }) && e.to_string().contains("'pplastic'"),
         "{e}"
     );
-    let e = err(r#"<shape type="sphere"><bsdf type="roughplastik"/></shape>"#);
+    let e = err(r#"<shape type="sphere"><bsdf type="pplastik"/></shape>"#);
     assert!(
         matches!(e, SceneError::Unknown { .. })
-            && e.to_string().contains("did you mean 'roughplastic'"),
+            && e.to_string().contains("did you mean 'pplastic'"),
         "{e}"
     );
     // A valid Mitsuba parameter snell cannot honour yet, and a name Mitsuba lacks.
