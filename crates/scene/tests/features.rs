@@ -221,3 +221,61 @@ fn emitters() {
         Vec3::ONE
     ));
 }
+
+#[test]
+fn microfacet_bsdfs_take_mitsubas_names_and_defaults() {
+    use snell_render::bsdf::MicrofacetType;
+    use snell_render::texture::Texture;
+    // Defaults: Beckmann, α = 0.1, visible normals, bk7 / air.
+    let s = load(r#"<shape type="sphere"><bsdf type="roughdielectric"/></shape>"#);
+    let Bsdf::RoughDielectric(d) = first_material(&s) else {
+        panic!()
+    };
+    assert_eq!(d.distribution, MicrofacetType::Beckmann);
+    assert_eq!(d.roughness.constant(), Some((0.1, 0.1)));
+    assert!(d.sample_visible);
+    let air = snell_optics::media::lookup("air").unwrap() as f32;
+    assert_eq!((d.int_ior, d.ext_ior), (1.5046, air));
+    // Anisotropic GGX, full-distribution sampling, a named metal, a tint.
+    let s = load(
+        r#"<shape type="sphere"><bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha_u" value="0.05"/><float name="alpha_v" value="0.3"/><boolean name="sample_visible" value="false"/><string name="material" value="Cu"/><rgb name="specular_reflectance" value="0.5"/></bsdf></shape>"#,
+    );
+    let Bsdf::RoughConductor(c) = first_material(&s) else {
+        panic!()
+    };
+    assert_eq!(c.distribution, MicrofacetType::Ggx);
+    assert_eq!(c.roughness.constant(), Some((0.05, 0.3)));
+    assert!(!c.sample_visible);
+    assert!(c.conductor.index.is_some());
+    assert_eq!(c.conductor.specular_reflectance, Vec3::splat(0.5));
+    // A textured α.
+    let s = load(
+        r#"<shape type="sphere"><bsdf type="roughconductor"><texture name="alpha" type="checkerboard"><float name="color0" value="0.3"/><float name="color1" value="0.05"/></texture></bsdf></shape>"#,
+    );
+    let Bsdf::RoughConductor(c) = first_material(&s) else {
+        panic!()
+    };
+    assert!(c.roughness.constant().is_none());
+    assert!(matches!(c.roughness.alpha_u, Texture::Checkerboard { .. }));
+    assert_eq!(c.roughness.eval(glam::Vec2::new(0.1, 0.1)), (0.3, 0.3));
+    assert_eq!(c.roughness.eval(glam::Vec2::new(0.6, 0.1)), (0.05, 0.05));
+    // Plastic: polypropylene / air, diffuse 0.5, linear, by default; a textured diffuse base.
+    let s = load(r#"<shape type="sphere"><bsdf type="plastic"/></shape>"#);
+    let Bsdf::Plastic(p) = first_material(&s) else {
+        panic!()
+    };
+    assert_eq!((p.int_ior(), p.ext_ior()), (1.49, air));
+    assert!(matches!(p.diffuse_reflectance(), Texture::Constant(c) if *c == Vec3::splat(0.5)));
+    assert!(!p.nonlinear());
+    let s = load(
+        r#"<shape type="sphere"><bsdf type="roughplastic"><string name="distribution" value="ggx"/><float name="alpha" value="0.3"/><boolean name="nonlinear" value="true"/><texture name="diffuse_reflectance" type="checkerboard"/><string name="int_ior" value="1.9"/></bsdf></shape>"#,
+    );
+    let Bsdf::RoughPlastic(p) = first_material(&s) else {
+        panic!()
+    };
+    assert_eq!((p.alpha(), p.int_ior()), (0.3, 1.9));
+    assert!(matches!(
+        p.diffuse_reflectance(),
+        Texture::Checkerboard { .. }
+    ));
+}
