@@ -44,6 +44,17 @@ const SCENES: &[Compared] = &[
         ),
     ),
     ("directional_floating_sphere", None, None),
+    (
+        "roughdielectric_matpreview",
+        Some([360, 270, 600, 450]),
+        None,
+    ),
+    (
+        "roughconductor_aniso_aluminium",
+        Some([360, 270, 600, 450]),
+        None,
+    ),
+    ("veach_mis_roughconductor", None, None),
 ];
 
 fn read(path: &std::path::Path) -> Image {
