@@ -27,6 +27,10 @@ const SCENES: &[&str] = &[
     "underwater",
     "mirror_metal",
     "gem",
+    "frosted_glass",
+    "rough_glass_of_water",
+    "rough_metals",
+    "plastics",
 ];
 
 fn root() -> PathBuf {
