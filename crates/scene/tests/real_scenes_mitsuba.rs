@@ -21,6 +21,21 @@
 //!   within 0.24–0.43% of snell;
 //! - the environment map (512 × 256) is looked up at the nearest texel by snell and bilinearly by
 //!   Mitsuba: giving Mitsuba an 8× nearest-upsampled copy of the map moves its mean by −0.17%.
+//!
+//! The microfacet real scenes load unedited and are marked too (64 spp, seed 0; figures of
+//! 2026-12-15, snell's image against Mitsuba's 1024-spp reference):
+//!
+//! - `roughdielectric_matpreview` (crop as above): means −0.44%, −0.23%, −0.08%; RMSE 0.2116 against
+//!   Mitsuba's own 64-spp 0.1185 (ratio 1.79). `roughconductor_aniso_aluminium`: means −0.34% to
+//!   −0.43%, RMSE ratio 1.34. Both share thindielectric_water_matpreview's envmap and show its RMSE
+//!   excess (1.71 there); the error is spread over the image (the worst 1% of pixels hold 43–45% of
+//!   snell's squared error, 38–52% of Mitsuba's), as a lookup difference would be. Not isolated yet.
+//! - `veach_mis_roughconductor`: mean −2.1% (Mitsuba's own 64-spp render is within 0.3–0.9% of its
+//!   reference), RMSE ratio 1.10. The 46 pixels brighter than 20 in the reference (the sphere
+//!   emitters seen directly) contribute 0.2752 to Mitsuba's mean and 0.2612 to snell's (−5.1%); the
+//!   other 9170 pixels, the four roughconductor plates included, agree within +0.24%. So the gap is
+//!   in directly seen small emitters (the pixel footprint of the emitter or its filtering), not in
+//!   the rough conductor.
 
 mod common;
 
@@ -47,14 +62,29 @@ const SCENES: &[Compared] = &[
     (
         "roughdielectric_matpreview",
         Some([360, 270, 600, 450]),
-        None,
+        Some(
+            "RMSE ratio 1.79 with the mean within 0.44%: the same matpreview envmap, looked up at \
+             the nearest texel by snell and bilinearly by Mitsuba, seen sharply through alpha 0.02 \
+             (suspected, as in thindielectric_water_matpreview; not isolated yet)",
+        ),
     ),
     (
         "roughconductor_aniso_aluminium",
         Some([360, 270, 600, 450]),
-        None,
+        Some(
+            "RMSE ratio 1.34 with the mean within 0.43%: the envmap's nearest-texel lookup \
+             (suspected, as above; not isolated yet)",
+        ),
     ),
-    ("veach_mis_roughconductor", None, None),
+    (
+        "veach_mis_roughconductor",
+        None,
+        Some(
+            "mean -2.1%, all of it in the 46 pixels that see the small sphere emitters directly \
+             (snell 5.1% below Mitsuba there); the other pixels, the rough plates' reflections \
+             among them, agree within +0.24%",
+        ),
+    ),
 ];
 
 fn read(path: &std::path::Path) -> Image {
