@@ -33,9 +33,11 @@
 //! - `veach_mis_roughconductor`: mean −2.1% (Mitsuba's own 64-spp render is within 0.3–0.9% of its
 //!   reference), RMSE ratio 1.10. The 46 pixels brighter than 20 in the reference (the sphere
 //!   emitters seen directly) contribute 0.2752 to Mitsuba's mean and 0.2612 to snell's (−5.1%); the
-//!   other 9170 pixels, the four roughconductor plates included, agree within +0.24%. So the gap is
-//!   in directly seen small emitters (the pixel footprint of the emitter or its filtering), not in
-//!   the rough conductor.
+//!   other 9170 pixels, the four roughconductor plates included, agree within +0.24%. With the
+//!   scene's `tent` rfilter replaced by `box` (an edited copy, for the diagnosis only; 512 spp in
+//!   both renderers) the means agree within −0.05%, −0.21%, −0.27% and the emitter pixels within
+//!   0.5%: the gap is in how the tent filter reconstructs the tiny, very bright emitters (snell's
+//!   filter importance sampling against Mitsuba's splatting), not in the rough conductor.
 
 mod common;
 
@@ -81,8 +83,8 @@ const SCENES: &[Compared] = &[
         None,
         Some(
             "mean -2.1%, all of it in the 46 pixels that see the small sphere emitters directly \
-             (snell 5.1% below Mitsuba there); the other pixels, the rough plates' reflections \
-             among them, agree within +0.24%",
+             (snell 5.1% below Mitsuba there), and gone with a box rfilter: the tent filter's \
+             reconstruction of tiny bright emitters; the rough plates agree within +0.24%",
         ),
     ),
 ];
