@@ -30,6 +30,8 @@
 //!   −0.43%, RMSE ratio 1.34. Both share thindielectric_water_matpreview's envmap and show its RMSE
 //!   excess (1.71 there); the error is spread over the image (the worst 1% of pixels hold 43–45% of
 //!   snell's squared error, 38–52% of Mitsuba's), as a lookup difference would be. Not isolated yet.
+//!   The anisotropy's orientation is not the cause: with `alpha_u` and `alpha_v` swapped (an edited
+//!   copy) snell's RMSE against the reference rises from 0.079 to 0.513 and the means by 3–5%.
 //! - `veach_mis_roughconductor`: mean −2.1% (Mitsuba's own 64-spp render is within 0.3–0.9% of its
 //!   reference), RMSE ratio 1.10. The 46 pixels brighter than 20 in the reference (the sphere
 //!   emitters seen directly) contribute 0.2752 to Mitsuba's mean and 0.2612 to snell's (−5.1%); the
