@@ -28,6 +28,9 @@ SCENES = {
     "thindielectric_water_matpreview": (360, 270, 600, 450),
     "directional_floating_sphere": None,
     "mask_leaf": (360, 200, 600, 380),
+    "roughdielectric_matpreview": (360, 270, 600, 450),
+    "roughconductor_aniso_aluminium": (360, 270, 600, 450),
+    "veach_mis_roughconductor": None,
 }
 
 

@@ -23,6 +23,26 @@
 //! 64 spp seed 1, and by snell at 64 spp), snell's RMSE ratio is 0.94. The fix is a splatting film
 //! for non-box filters (weights summed in fixed point, tiles and crops with a margin of the filter
 //! radius), the same machinery `ptracer` needs.
+//!
+//! The microfacet real scenes load unedited and are marked too (64 spp, seed 0; figures of
+//! 2026-12-15, snell's image against Mitsuba's 1024-spp reference):
+//!
+//! - `roughdielectric_matpreview` (crop as above): with the nearest-texel envmap, means −0.44%,
+//!   −0.23%, −0.08% and RMSE ratio 1.79; with Mitsuba's bilinear envmap (merged since), means within
+//!   0.22% and RMSE ratio 1.75. `roughconductor_aniso_aluminium`: means within 0.13%, RMSE ratio 1.27
+//!   (1.34 before the envmap). Both use thindielectric_water_matpreview's film and gaussian filter and
+//!   show its RMSE excess, whose cause there was measured (above): suspected to be the same, not
+//!   separately verified.
+//!   The anisotropy's orientation is not the cause: with `alpha_u` and `alpha_v` swapped (an edited
+//!   copy) snell's RMSE against the reference rises from 0.079 to 0.513 and the means by 3–5%.
+//! - `veach_mis_roughconductor`: mean −2.1% (Mitsuba's own 64-spp render is within 0.3–0.9% of its
+//!   reference), RMSE ratio 1.10. The 46 pixels brighter than 20 in the reference (the sphere
+//!   emitters seen directly) contribute 0.2752 to Mitsuba's mean and 0.2612 to snell's (−5.1%); the
+//!   other 9170 pixels, the four roughconductor plates included, agree within +0.24%. With the
+//!   scene's `tent` rfilter replaced by `box` (an edited copy, for the diagnosis only; 512 spp in
+//!   both renderers) the means agree within −0.05%, −0.21%, −0.27% and the emitter pixels within
+//!   0.5%: the gap is in how the tent filter reconstructs the tiny, very bright emitters (snell's
+//!   filter importance sampling against Mitsuba's splatting), not in the rough conductor.
 
 mod common;
 
@@ -47,6 +67,32 @@ const SCENES: &[Compared] = &[
     ),
     ("directional_floating_sphere", None, None),
     ("mask_leaf", Some([360, 200, 600, 380]), None),
+    (
+        "roughdielectric_matpreview",
+        Some([360, 270, 600, 450]),
+        Some(
+            "RMSE ratio 1.75 with the means within 0.22% (since the bilinear envmap): the same \
+             matpreview film and gaussian filter as thindielectric_water_matpreview, whose excess \
+             was measured to be Mitsuba's filter splatting (suspected here, not separately verified)",
+        ),
+    ),
+    (
+        "roughconductor_aniso_aluminium",
+        Some([360, 270, 600, 450]),
+        Some(
+            "RMSE ratio 1.27 with the means within 0.13% (since the bilinear envmap): the \
+             matpreview gaussian filter's splatting, as above (suspected, not separately verified)",
+        ),
+    ),
+    (
+        "veach_mis_roughconductor",
+        None,
+        Some(
+            "mean -2.1%, all of it in the 46 pixels that see the small sphere emitters directly \
+             (snell 5.1% below Mitsuba there), and gone with a box rfilter: the tent filter's \
+             reconstruction of tiny bright emitters; the rough plates agree within +0.24%",
+        ),
+    ),
 ];
 
 fn read(path: &std::path::Path) -> Image {
