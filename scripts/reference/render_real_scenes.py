@@ -31,6 +31,7 @@ SCENES = {
     "roughdielectric_matpreview": (360, 270, 600, 450),
     "roughconductor_aniso_aluminium": (360, 270, 600, 450),
     "veach_mis_roughconductor": None,
+    "sphere_grid_envmap": None,
 }
 
 
