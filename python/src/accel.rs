@@ -177,17 +177,8 @@ impl PyAccelMesh {
         t_max: PyReadonlyArray1<'py, f32>,
         threads: Option<usize>,
     ) -> PyResult<HitArrays<'py>> {
-        let rays = Rays::new(
-            origins.as_slice()?,
-            directions.as_slice()?,
-            t_max.as_slice()?,
-        )?;
-        let n = rays.o.len();
-        let mut hits = vec![None; n];
-        py.detach(|| {
-            for_rays(n, threads, &mut hits, |k| {
-                self.accel.intersect(rays.o[k], rays.d[k], rays.t_max(k))
-            })
+        let hits = self.cast(py, &origins, &directions, &t_max, threads, |a, o, d, t| {
+            a.intersect(o, d, t)
         })?;
         let t: Vec<f32> = hits
             .iter()
@@ -217,19 +208,38 @@ impl PyAccelMesh {
         t_max: PyReadonlyArray1<'py, f32>,
         threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        let out = self.cast(py, &origins, &directions, &t_max, threads, |a, o, d, t| {
+            a.occluded(o, d, t)
+        })?;
+        Ok(PyArray1::from_vec(py, out))
+    }
+}
+
+impl PyAccelMesh {
+    /// `query(mesh, origin, direction, t_max)` for every ray, with the GIL released: the rays are
+    /// checked, then split across `threads` workers.
+    fn cast<T: Clone + Default + Send>(
+        &self,
+        py: Python<'_>,
+        origins: &PyReadonlyArray1<'_, f32>,
+        directions: &PyReadonlyArray1<'_, f32>,
+        t_max: &PyReadonlyArray1<'_, f32>,
+        threads: Option<usize>,
+        query: impl Fn(&TriangleAccel, Vec3, Vec3, f32) -> T + Sync,
+    ) -> PyResult<Vec<T>> {
         let rays = Rays::new(
             origins.as_slice()?,
             directions.as_slice()?,
             t_max.as_slice()?,
         )?;
         let n = rays.o.len();
-        let mut out = vec![false; n];
+        let mut out = vec![T::default(); n];
         py.detach(|| {
             for_rays(n, threads, &mut out, |k| {
-                self.accel.occluded(rays.o[k], rays.d[k], rays.t_max(k))
+                query(&self.accel, rays.o[k], rays.d[k], rays.t_max(k))
             })
         })?;
-        Ok(PyArray1::from_vec(py, out))
+        Ok(out)
     }
 }
 

@@ -7,7 +7,7 @@
 #[path = "common/chi2.rs"]
 mod chi2;
 
-use chi2::{chi2, u2};
+use chi2::{chi2, u2, weight_mismatch};
 use glam::{Affine2, Affine3A, Quat, Vec2, Vec3};
 use snell_render::Color;
 use snell_render::bsdf::{
@@ -247,15 +247,7 @@ fn sample_weight_is_eval_over_pdf() {
             if s.is_delta() {
                 continue;
             }
-            let f = bsdf.eval(&ctx, &h, s.wi);
-            let p = bsdf.pdf(&ctx, &h, s.wi);
-            let rel = |a: f32, b: f32| (a - b).abs() / a.abs().max(b.abs()).max(1e-6);
-            let e = rel(p, s.pdf).max(
-                (0..3)
-                    .map(|c| rel(f[c] / p, s.weight[c]))
-                    .fold(0.0, f32::max),
-            );
-            worst = worst.max(e);
+            worst = worst.max(weight_mismatch(&bsdf, &ctx, &h, &s));
             checked += 1;
         }
         if worst > 1e-4 {

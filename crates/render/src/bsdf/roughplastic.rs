@@ -39,37 +39,12 @@ pub struct RoughPlastic {
     internal_reflectance: f32,
 }
 
-/// Gauss–Legendre nodes and weights on [−1, 1] (Newton on Pₙ, f64).
-fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|i| {
-            let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 1.0;
-            for _ in 0..100 {
-                let (mut p0, mut p1) = (1.0f64, x);
-                for k in 2..=n {
-                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-15 {
-                    break;
-                }
-            }
-            (x, 2.0 / ((1.0 - x * x) * dp * dp))
-        })
-        .collect()
-}
-
 /// The albedo of a rough dielectric's reflection lobe at cos θ = `mu`, from index `eta1` into
 /// `eta2`: ∫ F(wo·m) G1(wi, m) over the visible normals of `wo`, by Gauss–Legendre quadrature of
 /// the visible-normal sample space (Mitsuba's `eval_reflectance`).
 fn rough_reflectance(d: &MicrofacetDistribution, mu: f32, eta1: f32, eta2: f32) -> f32 {
     let res = if eta2 > eta1 { 32 } else { 128 };
-    let nodes = gauss_legendre(res);
+    let nodes = crate::sampling::gauss_legendre(res);
     let wo = Vec3::new((1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu);
     let mut sum = 0.0f64;
     for &(x, wx) in &nodes {

@@ -5,7 +5,7 @@
 #![allow(dead_code)]
 
 use glam::{Vec2, Vec3};
-use snell_render::bsdf::{Bsdf, BsdfContext, LocalHit};
+use snell_render::bsdf::{Bsdf, BsdfContext, BsdfSample, LocalHit};
 use snell_render::sampling::Pcg32;
 use std::f64::consts::PI;
 
@@ -20,28 +20,11 @@ const GL: usize = 3;
 /// Absolute tolerance per cell of the adaptive pdf integration (0.1 sample at 10⁶ samples).
 const CELL_TOL: f64 = 1e-7;
 
-/// Gauss–Legendre nodes and weights on [0, 1] (Newton on Pₙ).
+/// Gauss–Legendre nodes and weights on [0, 1]: the renderer's rule on [−1, 1], mapped.
 fn gauss_legendre_01(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|i| {
-            let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 1.0;
-            for _ in 0..100 {
-                let (mut p0, mut p1) = (1.0f64, x);
-                for k in 2..=n {
-                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-15 {
-                    break;
-                }
-            }
-            (0.5 * (x + 1.0), 1.0 / ((1.0 - x * x) * dp * dp))
-        })
+    snell_render::sampling::gauss_legendre(n)
+        .into_iter()
+        .map(|(x, w)| (0.5 * (x + 1.0), 0.5 * w))
         .collect()
 }
 
@@ -248,4 +231,17 @@ pub fn chi2(bsdf: &Bsdf, ctx: &BsdfContext, h: &LocalHit, n: usize, seed: u64) -
         delta_fraction: delta as f64 / n as f64,
         dof,
     }
+}
+
+/// The largest relative mismatch between a smooth sample `s` and what `eval` and `pdf` say of its
+/// direction: its pdf against `pdf`, its weight against `eval / pdf` per channel.
+pub fn weight_mismatch(bsdf: &Bsdf, ctx: &BsdfContext, h: &LocalHit, s: &BsdfSample) -> f32 {
+    let f = bsdf.eval(ctx, h, s.wi);
+    let p = bsdf.pdf(ctx, h, s.wi);
+    let rel = |a: f32, b: f32| (a - b).abs() / a.abs().max(b.abs()).max(1e-6);
+    rel(p, s.pdf).max(
+        (0..3)
+            .map(|c| rel(f[c] / p, s.weight[c]))
+            .fold(0.0, f32::max),
+    )
 }
