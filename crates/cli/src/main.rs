@@ -5,6 +5,7 @@
 //! input (clap's own usage errors, values rejected by a `value_parser`, and [`BadInput`]), 1 for anything
 //! else (an unwritable output file, say).
 
+mod checkpoint;
 mod optics_cmd;
 mod plot_cmd;
 mod render_cmd;
@@ -58,14 +59,16 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) => return clap_error(e),
     };
+    // Ok(Some(code)): an interrupted render, which wrote what it had (130 SIGINT, 143 SIGTERM).
     let result = match cli.command {
-        Command::Optics(args) => optics_cmd::run(&args),
-        Command::Plot(args) => plot_cmd::run(&args),
+        Command::Optics(args) => optics_cmd::run(&args).map(|()| None),
+        Command::Plot(args) => plot_cmd::run(&args).map(|()| None),
         Command::Render(args) => render_cmd::run(&args),
-        Command::Merge(args) => render_cmd::run_merge(&args),
+        Command::Merge(args) => render_cmd::run_merge(&args).map(|()| None),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(None) => ExitCode::SUCCESS,
+        Ok(Some(code)) => ExitCode::from(code),
         Err(e) => {
             // `{:#}` joins anyhow's context chain on one line.
             eprintln!("error: {e:#}");

@@ -2,16 +2,21 @@
 //! optionally only a crop window and a sample range, and merge such partial renders exactly.
 
 use crate::BadInput;
+use crate::checkpoint;
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use snell_render::RenderError;
+use snell_render::core::clock::Stopwatch;
 use snell_render::film::Film;
 use snell_render::integrator::IntegratorKind;
 use snell_render::io::write_image;
-use snell_render::render::{Overrides, RenderJob};
+use snell_render::render::progressive::{self, PassOptions, PassReport, Stop, render_passes};
+use snell_render::render::{MAX_SPP, Overrides, RenderJob, RenderStats};
 use snell_render::scene::Scene;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Which integrator renders.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -25,7 +30,7 @@ pub enum IntegratorName {
 }
 
 /// Arguments of `snell render`.
-#[derive(Debug, Args)]
+#[derive(Clone, Debug, Args)]
 pub struct RenderArgs {
     /// Scene to render; without one, the built-in showcase (a box with glass, gold, a mirror and water).
     pub scene: Option<PathBuf>,
@@ -66,6 +71,27 @@ pub struct RenderArgs {
     /// Exposure in stops for PNG output (the pixel values are multiplied by 2^exposure).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub exposure: f32,
+    /// Keep a checkpoint of the render in FILE (written atomically at pass boundaries, every
+    /// `--checkpoint-every`, and when the render ends or is interrupted), for `--resume`.
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+    /// How often to write the checkpoint: `90s`, `5m`, `1h`, `0` (after every pass).
+    #[arg(long, value_name = "DURATION", default_value = "60s", value_parser = parse_duration)]
+    pub checkpoint_every: f64,
+    /// Continue the render a checkpoint holds (scene, definitions and settings come from it; any
+    /// given must agree with it, except --spp, which may ask for more samples). The image ends with
+    /// the same bits as an uninterrupted render. Keeps checkpointing to the same file.
+    #[arg(long, value_name = "FILE", conflicts_with = "samples")]
+    pub resume: Option<PathBuf>,
+    /// Stop at the last pass boundary before this much render time (`30s`, `10m`, `2h`). Without
+    /// --spp, takes as many samples as fit; the image has the same bits as a render asked for the
+    /// samples per pixel it reports.
+    #[arg(long, value_name = "DURATION", value_parser = parse_duration, conflicts_with = "samples")]
+    pub time_limit: Option<f64>,
+    /// Samples per pixel per pass at most (default: passes of about 2 s). A render can only be
+    /// stopped, checkpointed or time-limited between passes; the image does not depend on them.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub pass_spp: Option<u32>,
 }
 
 /// Arguments of `snell merge`.
@@ -108,6 +134,31 @@ fn parse_res(s: &str) -> Result<(u32, u32), String> {
     }
 }
 
+/// `90s`, `5m`, `1.5h`, `250ms`, `0`: seconds.
+fn parse_duration(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    let bad = || {
+        format!("'{s}' is not a duration; expected a number with a unit: 250ms, 90s, 5m, 2h (or 0)")
+    };
+    let (num, scale) = if let Some(n) = t.strip_suffix("ms") {
+        (n, 1e-3)
+    } else if let Some(n) = t.strip_suffix('s') {
+        (n, 1.0)
+    } else if let Some(n) = t.strip_suffix('m') {
+        (n, 60.0)
+    } else if let Some(n) = t.strip_suffix('h') {
+        (n, 3600.0)
+    } else if t == "0" {
+        ("0", 1.0)
+    } else {
+        return Err(bad());
+    };
+    match num.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v * scale),
+        _ => Err(bad()),
+    }
+}
+
 fn parse_samples(s: &str) -> Result<Range<u32>, String> {
     let bad = || {
         format!("'{s}' is not a sample range; expected a..b with whole numbers a < b (half-open)")
@@ -122,11 +173,13 @@ fn parse_samples(s: &str) -> Result<Range<u32>, String> {
 
 /// Loads the scene to render: the built-in showcase, or a Mitsuba 3 XML scene file (with the `-D`
 /// definitions). The loader's warnings go to stderr; its errors are bad input (exit code 2).
+///
+/// Also returns the digest of the files the scene was read from (for checkpoints).
 fn load_scene(
     path: Option<&Path>,
     defines: &[(String, String)],
     res: Option<(u32, u32)>,
-) -> Result<Scene> {
+) -> Result<(Scene, String)> {
     match path {
         None => {
             if res.is_some() {
@@ -139,10 +192,11 @@ fn load_scene(
                     "-D {name}=...: the built-in showcase has no parameters; give a scene file"
                 )));
             }
-            snell_render::showcase::showcase().map_err(bad_input)
+            let scene = snell_render::showcase::showcase().map_err(bad_input)?;
+            Ok((scene, checkpoint::showcase_digest()))
         }
         Some(p) => {
-            let (scene, warnings) = snell_scene::load_file_with(
+            let (scene, warnings, sources) = snell_scene::load_file_sources(
                 p,
                 defines,
                 &snell_scene::LoadOptions { resolution: res },
@@ -151,7 +205,7 @@ fn load_scene(
             for w in &warnings {
                 eprintln!("warning: {w}");
             }
-            Ok(scene)
+            Ok((scene, checkpoint::digest(&sources)?))
         }
     }
 }
@@ -182,14 +236,22 @@ fn write_film(film: &Film, path: &Path, exposure: f32) -> Result<()> {
     .with_context(|| format!("writing {}", path.display()))
 }
 
-/// Runs `snell render`.
-pub fn run(args: &RenderArgs) -> Result<()> {
-    let scene = load_scene(args.scene.as_deref(), &args.define, args.res)?;
+/// Runs `snell render`: returns the exit code when the render was interrupted (130 for SIGINT, 143
+/// for SIGTERM), after writing the image so far (and the checkpoint).
+pub fn run(args: &RenderArgs) -> Result<Option<u8>> {
+    let resumed = args.resume.as_deref().map(checkpoint::read).transpose()?;
+    let mut args_now = RenderArgs { ..args.clone() };
+    if let Some((meta, _)) = &resumed {
+        fill_from_checkpoint(&mut args_now, meta)?;
+    }
+    let args = &args_now;
+    let (scene, digest) = load_scene(args.scene.as_deref(), &args.define, args.res)?;
     let output = args
         .output
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.png", scene.name)));
     check_output(&output)?;
+    let unbounded = args.time_limit.is_some() && args.spp.is_none();
     let overrides = Overrides {
         integrator: args.integrator.map(|n| match n {
             IntegratorName::Whitted => IntegratorKind::Whitted,
@@ -197,7 +259,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             IntegratorName::Direct => IntegratorKind::Direct,
         }),
         max_depth: args.max_depth,
-        spp: args.spp,
+        // A time limit without --spp takes as many samples as fit.
+        spp: if unbounded { Some(MAX_SPP) } else { args.spp },
         seed: args.seed,
         crop: args.crop,
         samples: args.samples.clone(),
@@ -211,18 +274,131 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     for w in &scene.warnings {
         eprintln!("warning: {w}");
     }
-    let (film, stats) = job.run().map_err(bad_input)?;
-    write_film(&film, &output, args.exposure)?;
+    if args.samples.is_some() {
+        // A sample range is one piece of a larger render (snell merge): no passes.
+        let (film, stats) = job.run().map_err(bad_input)?;
+        write_film(&film, &output, args.exposure)?;
+        let n = job.settings.samples.as_ref().map_or(0, |r| r.end - r.start);
+        summary(&output, &film, n, job.integrator.name(), &stats);
+        return Ok(None);
+    }
+
+    let (w, h) = (scene.camera.width(), scene.camera.height());
+    let crop = job.settings.crop.unwrap_or([0, 0, w, h]);
+    let meta = checkpoint::Meta {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        scene: args
+            .scene
+            .as_ref()
+            .map(|p| std::path::absolute(p).unwrap_or_else(|_| p.clone())),
+        digest,
+        defines: args.define.clone(),
+        res: args.res,
+        integrator: format!("{:?}", job.integrator),
+        seed: job.settings.seed,
+        crop,
+        spp: job.settings.spp,
+        done: 0,
+        output: std::path::absolute(&output).unwrap_or_else(|_| output.clone()),
+        requested: checkpoint::Requested {
+            integrator: args
+                .integrator
+                .and_then(|n| n.to_possible_value())
+                .map(|v| v.get_name().to_string()),
+            max_depth: args.max_depth,
+            seed: args.seed,
+            crop: args.crop,
+            spp: args.spp,
+        },
+    };
+    let (resume_film, checkpoint_file) = match (resumed, &args.resume) {
+        (Some((then, film)), Some(file)) => {
+            then.check_resumable(&meta, file)?;
+            eprintln!(
+                "resuming {} at {} of {} samples per pixel",
+                file.display(),
+                then.done,
+                meta.spp
+            );
+            (
+                Some(film),
+                Some(args.checkpoint.clone().unwrap_or(file.clone())),
+            )
+        }
+        _ => (None, args.checkpoint.clone()),
+    };
+
+    progressive::check(&job).map_err(bad_input)?;
+    let signals = Signals::install()?;
+    let fault = Fault::from_env()?;
+    let options = PassOptions {
+        pass_seconds: 2.0,
+        max_pass_spp: args.pass_spp,
+        time_limit: args.time_limit,
+        cancel: Some(&signals.cancel),
+    };
+    let mut last_write = Stopwatch::start();
+    let result = render_passes(&job, resume_film, &options, |pass: &PassReport<'_>| {
+        if let Some(file) = &checkpoint_file {
+            let stopping = pass.last || signals.cancel.load(Ordering::SeqCst);
+            if stopping || last_write.seconds() >= args.checkpoint_every {
+                let meta = checkpoint::Meta {
+                    done: pass.samples_done,
+                    ..meta.clone()
+                };
+                let torn = fault == Some(Fault::TornCheckpoint(pass.passes));
+                checkpoint::write(file, &meta, pass.film, torn)?;
+                last_write = Stopwatch::start();
+            }
+        }
+        if fault == Some(Fault::AbortAfterPass(pass.passes)) {
+            std::process::abort();
+        }
+        Ok::<(), anyhow::Error>(())
+    })?;
+    write_film(&result.film, &output, args.exposure)?;
+    summary(
+        &output,
+        &result.film,
+        result.samples_done,
+        job.integrator.name(),
+        &result.stats,
+    );
+    let saved = checkpoint_file.as_ref().map_or(String::new(), |f| {
+        format!("; checkpoint {} (resume with --resume)", f.display())
+    });
+    match result.stop {
+        Stop::Finished => Ok(None),
+        Stop::TimeLimit => {
+            eprintln!(
+                "time limit: stopped at {} samples per pixel{saved}",
+                result.samples_done
+            );
+            Ok(None)
+        }
+        Stop::Cancelled => {
+            let (name, code) = signals.received();
+            let hint = if saved.is_empty() {
+                "; no checkpoint (give --checkpoint FILE to be able to resume)".to_string()
+            } else {
+                saved
+            };
+            eprintln!(
+                "{name}: stopped at {} of {} samples per pixel, image written{hint}",
+                result.samples_done, job.settings.spp
+            );
+            Ok(Some(code))
+        }
+    }
+}
+
+/// The summary line of a finished (or stopped) render.
+fn summary(output: &Path, film: &Film, spp: u32, integrator: &str, stats: &RenderStats) {
     println!(
-        "wrote {} ({}x{}, {} spp, {}): {stats}",
+        "wrote {} ({}x{}, {spp} spp, {integrator}): {stats}",
         output.display(),
         film.crop_size().0,
         film.crop_size().1,
-        job.settings
-            .samples
-            .as_ref()
-            .map_or(job.settings.spp, |r| r.end - r.start),
-        job.integrator.name(),
     );
     if stats.nonfinite > 0 {
         eprintln!(
@@ -230,7 +406,116 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             stats.nonfinite
         );
     }
+}
+
+/// Takes from a checkpoint what the command line leaves out; the rest must agree (checked once the
+/// scene is loaded, by `Meta::check_resumable`).
+fn fill_from_checkpoint(args: &mut RenderArgs, meta: &checkpoint::Meta) -> Result<()> {
+    if args.scene.is_none() {
+        args.scene.clone_from(&meta.scene);
+    }
+    if args.define.is_empty() {
+        args.define.clone_from(&meta.defines);
+    }
+    if args.res.is_none() {
+        args.res = meta.res;
+    }
+    if args.output.is_none() {
+        args.output = Some(meta.output.clone());
+    }
+    let r = &meta.requested;
+    if args.integrator.is_none()
+        && let Some(name) = &r.integrator
+    {
+        args.integrator = Some(IntegratorName::from_str(name, true).map_err(|_| {
+            BadInput(format!(
+                "--resume: the checkpoint names an unknown integrator '{name}'"
+            ))
+        })?);
+    }
+    args.max_depth = args.max_depth.or(r.max_depth);
+    args.seed = args.seed.or(r.seed);
+    args.crop = args.crop.or(r.crop);
+    if args.spp.is_none() {
+        // The samples aimed at: the checkpoint's, unless it was unbounded (a time limit without
+        // --spp), which continues as such only under a time limit.
+        args.spp = match (r.spp, args.time_limit) {
+            (Some(n), _) => Some(n),
+            (None, Some(_)) => None,
+            (None, None) if meta.spp < MAX_SPP => Some(meta.spp),
+            (None, None) => bail!(BadInput(
+                "--resume: the checkpoint is of a render under --time-limit without --spp; \
+                 give --spp N or --time-limit to continue it"
+                    .into()
+            )),
+        };
+    }
     Ok(())
+}
+
+/// SIGINT and SIGTERM: the first stops the render at the next pass boundary (the cancel flag), a
+/// second one ends the process at once with 130 or 143.
+struct Signals {
+    cancel: Arc<AtomicBool>,
+    term: Arc<AtomicBool>,
+}
+
+impl Signals {
+    fn install() -> Result<Signals> {
+        use signal_hook::consts::{SIGINT, SIGTERM};
+        use signal_hook::flag;
+        let cancel = Arc::new(AtomicBool::new(false));
+        let term = Arc::new(AtomicBool::new(false));
+        // The shutdown hooks go first: they see the flag as it was before this signal, so only a
+        // second signal ends the process.
+        for (sig, code) in [(SIGINT, 130), (SIGTERM, 143)] {
+            flag::register_conditional_shutdown(sig, code, Arc::clone(&cancel))
+                .context("installing the signal handlers")?;
+        }
+        flag::register(SIGTERM, Arc::clone(&term)).context("installing the signal handlers")?;
+        for sig in [SIGINT, SIGTERM] {
+            flag::register(sig, Arc::clone(&cancel)).context("installing the signal handlers")?;
+        }
+        Ok(Signals { cancel, term })
+    }
+
+    /// The signal that stopped the render, and its exit code.
+    fn received(&self) -> (&'static str, u8) {
+        if self.term.load(Ordering::SeqCst) {
+            ("SIGTERM", 143)
+        } else {
+            ("interrupted (SIGINT)", 130)
+        }
+    }
+}
+
+/// Deterministic fault injection for the checkpoint tests (`SNELL_FAULT`): `abort-after-pass:K`
+/// aborts the process right after pass K (its checkpoint, if due, written), `torn-checkpoint:K`
+/// aborts half-way through writing pass K's checkpoint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Fault {
+    AbortAfterPass(u32),
+    TornCheckpoint(u32),
+}
+
+impl Fault {
+    fn from_env() -> Result<Option<Fault>> {
+        let Ok(v) = std::env::var("SNELL_FAULT") else {
+            return Ok(None);
+        };
+        let parse = |k: &str| k.parse::<u32>().ok().filter(|&k| k >= 1);
+        let fault = match v.split_once(':') {
+            Some(("abort-after-pass", k)) => parse(k).map(Fault::AbortAfterPass),
+            Some(("torn-checkpoint", k)) => parse(k).map(Fault::TornCheckpoint),
+            _ => None,
+        };
+        match fault {
+            Some(f) => Ok(Some(f)),
+            None => bail!(BadInput(format!(
+                "SNELL_FAULT='{v}': expected abort-after-pass:K or torn-checkpoint:K (K ≥ 1)"
+            ))),
+        }
+    }
 }
 
 /// Runs `snell merge`.

@@ -176,6 +176,18 @@ pub fn load_file_with(
     defines: &[(String, String)],
     options: &LoadOptions,
 ) -> Result<(Scene, Vec<Warning>), SceneError> {
+    load_file_sources(path, defines, options).map(|(scene, warnings, _)| (scene, warnings))
+}
+
+/// [`load_file_with`], also returning the files the scene was read from: the scene file first, then
+/// every existing file a name in it resolved to (includes, spectrum files, meshes, textures), each
+/// once, in the order they were looked up. `snell render --checkpoint` digests them, so that a
+/// checkpoint is not resumed with a changed scene.
+pub fn load_file_sources(
+    path: impl AsRef<Path>,
+    defines: &[(String, String)],
+    options: &LoadOptions,
+) -> Result<(Scene, Vec<Warning>, Vec<PathBuf>), SceneError> {
     let path = path.as_ref();
     let mut reader = xml::Reader::new(defines);
     let (root, resolver) = reader.read_file(path, None, &Resolver::default())?;
@@ -185,13 +197,17 @@ pub fn load_file_with(
         .and_then(|s| s.to_str())
         .unwrap_or("scene")
         .to_string();
-    build(
+    let found = resolver.clone();
+    let (scene, warnings) = build(
         root,
         name,
         std::mem::take(&mut reader.warnings),
         resolver,
         options,
-    )
+    )?;
+    let mut sources = vec![path.to_path_buf()];
+    sources.extend(found.found_files().into_iter().filter(|p| p != path));
+    Ok((scene, warnings, sources))
 }
 
 /// Loads a scene from a string. `file` names it in messages (and gives the scene its name);

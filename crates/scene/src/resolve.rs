@@ -15,12 +15,18 @@
 //! A name found in no folder resolves to the first candidate, so the error shows a real path. Mitsuba
 //! would also try the current directory last; snell does not, so a scene loads the same from anywhere.
 
+use std::cell::RefCell;
 use std::path::{Path, PathBuf};
+use std::rc::Rc;
 
 /// An ordered list of folders to look relative names up in.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct Resolver {
     dirs: Vec<PathBuf>,
+    /// Every existing file a name resolved to, in order, shared by all copies of the resolver made
+    /// during one load (each file's list starts as a copy of its includer's): the files the scene was
+    /// read from, for checkpoints' scene digest.
+    found: Rc<RefCell<Vec<PathBuf>>>,
 }
 
 impl Resolver {
@@ -35,19 +41,32 @@ impl Resolver {
     /// The path `name` stands for: itself if absolute, else the first folder holding it.
     pub fn resolve(&self, name: &str) -> PathBuf {
         let p = Path::new(name);
-        if p.is_absolute() {
-            return p.to_path_buf();
+        let path = if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            self.dirs
+                .iter()
+                .map(|d| d.join(p))
+                .find(|c| c.exists())
+                .unwrap_or_else(|| {
+                    self.dirs
+                        .first()
+                        .map(|d| d.join(p))
+                        .unwrap_or_else(|| p.to_path_buf())
+                })
+        };
+        if path.is_file() {
+            let mut found = self.found.borrow_mut();
+            if !found.contains(&path) {
+                found.push(path.clone());
+            }
         }
-        self.dirs
-            .iter()
-            .map(|d| d.join(p))
-            .find(|c| c.exists())
-            .unwrap_or_else(|| {
-                self.dirs
-                    .first()
-                    .map(|d| d.join(p))
-                    .unwrap_or_else(|| p.to_path_buf())
-            })
+        path
+    }
+
+    /// The existing files names resolved to so far (by this resolver and every copy of it).
+    pub fn found_files(&self) -> Vec<PathBuf> {
+        self.found.borrow().clone()
     }
 
     /// The folders, first searched first (for messages).

@@ -25,6 +25,7 @@
 //! in turn on the calling thread (same bits).
 
 mod progress;
+pub mod progressive;
 
 use std::fmt;
 use std::ops::Range;
