@@ -88,6 +88,11 @@ pub struct RenderArgs {
     /// samples per pixel it reports.
     #[arg(long, value_name = "DURATION", value_parser = parse_duration, conflicts_with = "samples")]
     pub time_limit: Option<f64>,
+    /// The most memory the scene may need, e.g. `8G`, `512M` (default: what the process may use:
+    /// its cgroup's limit, else the system's available memory). A scene estimated to need more is
+    /// refused before its meshes and textures are read, naming its largest part.
+    #[arg(long, value_name = "SIZE", value_parser = parse_size)]
+    pub max_memory: Option<u64>,
     /// Samples per pixel per pass at most (default: passes of about 2 s). A render can only be
     /// stopped, checkpointed or time-limited between passes; the image does not depend on them.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
@@ -131,6 +136,31 @@ fn parse_res(s: &str) -> Result<(u32, u32), String> {
         _ => Err(format!(
             "'{s}' is not a film size; expected W,H (two whole numbers, each 1 ..= {max})"
         )),
+    }
+}
+
+/// `8G`, `512M`, `1.5GiB`, `100k`, `123456` (bytes): bytes, in powers of 1024.
+fn parse_size(s: &str) -> Result<u64, String> {
+    let t = s.trim();
+    let bad =
+        || format!("'{s}' is not a size; expected bytes or a number with K, M, G or T (8G, 512M)");
+    let lower = t.to_ascii_lowercase();
+    let body = lower
+        .strip_suffix("ib")
+        .or_else(|| lower.strip_suffix('b'))
+        .unwrap_or(&lower);
+    let (num, scale) = match body.chars().last() {
+        Some('k') => (&body[..body.len() - 1], 1u64 << 10),
+        Some('m') => (&body[..body.len() - 1], 1 << 20),
+        Some('g') => (&body[..body.len() - 1], 1 << 30),
+        Some('t') => (&body[..body.len() - 1], 1 << 40),
+        _ => (body, 1),
+    };
+    match num.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 && v * (scale as f64) < 1.8e19 => {
+            Ok((v * scale as f64) as u64)
+        }
+        _ => Err(bad()),
     }
 }
 
@@ -179,6 +209,7 @@ fn load_scene(
     path: Option<&Path>,
     defines: &[(String, String)],
     res: Option<(u32, u32)>,
+    max_memory: Option<u64>,
 ) -> Result<(Scene, String)> {
     match path {
         None => {
@@ -199,7 +230,10 @@ fn load_scene(
             let (scene, warnings, sources) = snell_scene::load_file_sources(
                 p,
                 defines,
-                &snell_scene::LoadOptions { resolution: res },
+                &snell_scene::LoadOptions {
+                    resolution: res,
+                    max_memory,
+                },
             )
             .map_err(|e| BadInput(e.to_string()))?;
             for w in &warnings {
@@ -245,7 +279,12 @@ pub fn run(args: &RenderArgs) -> Result<Option<u8>> {
         fill_from_checkpoint(&mut args_now, meta)?;
     }
     let args = &args_now;
-    let (scene, digest) = load_scene(args.scene.as_deref(), &args.define, args.res)?;
+    let (scene, digest) = load_scene(
+        args.scene.as_deref(),
+        &args.define,
+        args.res,
+        args.max_memory,
+    )?;
     let output = args
         .output
         .clone()

@@ -107,3 +107,33 @@ fn res_overrides_the_film_size() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--res"));
 }
+
+#[test]
+fn a_scene_over_max_memory_exits_2_naming_its_largest_part() {
+    let o = snell()
+        .arg("render")
+        .arg(scenes().join("gem.xml"))
+        .args(["--max-memory", "100k", "-o"])
+        .arg(tmp("never.png"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("gem.xml:")
+            && err.contains("the largest part is")
+            && err.contains("(--max-memory)"),
+        "{err}"
+    );
+    assert!(!tmp("never.png").exists());
+    let o = snell()
+        .args(["render", "--max-memory", "12Q"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.starts_with("error: --max-memory: '12Q' is not a size"),
+        "{err}"
+    );
+}

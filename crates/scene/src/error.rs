@@ -109,6 +109,15 @@ pub enum SceneError {
         /// What is wrong and what is expected.
         message: String,
     },
+    /// The scene would need more memory than the process may use (estimated before loading its
+    /// meshes and textures; see `memory.rs`).
+    #[error("{location}: {message}")]
+    Memory {
+        /// The scene file.
+        location: Location,
+        /// What it needs, its largest part, the limit and where the limit comes from.
+        message: String,
+    },
     /// The renderer rejected a part of the scene built from this element.
     #[error("{location}: {source}")]
     Render {
@@ -128,6 +137,7 @@ impl SceneError {
             | SceneError::Unknown { location, .. }
             | SceneError::Unsupported { location, .. }
             | SceneError::BadValue { location, .. }
+            | SceneError::Memory { location, .. }
             | SceneError::Structure { location, .. }
             | SceneError::Render { location, .. } => location,
         }

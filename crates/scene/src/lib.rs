@@ -25,6 +25,7 @@
 
 mod build;
 pub mod error;
+pub mod memory;
 pub mod metals;
 mod params;
 pub mod plugins;
@@ -105,6 +106,9 @@ fn build(
     resolver: Resolver,
     options: &LoadOptions,
 ) -> Result<(Scene, Vec<Warning>), SceneError> {
+    let base = root.loc.file.parent().map(Path::to_path_buf);
+    let need = memory::estimate(&root, &resolver, options.resolution, base.as_deref());
+    memory::check(&need, options.max_memory, &root.loc)?;
     let mut ids = HashMap::new();
     collect_ids(&root, &mut ids)?;
     let (built, w) = build::Builder::new(name, &ids, resolver)
@@ -168,6 +172,11 @@ pub struct LoadOptions {
     /// previews): the camera's field of view follows the new aspect ratio as in Mitsuba
     /// (`fov_axis`). Each side must be 1 ..= 32768, as the film's own values.
     pub resolution: Option<(u32, u32)>,
+    /// The most memory the scene may need (`snell render --max-memory`), in bytes; `None`: the
+    /// memory available to the process (its cgroup's limit, else the system's `MemAvailable`). A
+    /// scene estimated to need more is refused before its meshes and textures are read
+    /// ([`estimate_memory`]).
+    pub max_memory: Option<u64>,
 }
 
 /// [`load_file`] with [`LoadOptions`].
@@ -208,6 +217,25 @@ pub fn load_file_sources(
     let mut sources = vec![path.to_path_buf()];
     sources.extend(found.found_files().into_iter().filter(|p| p != path));
     Ok((scene, warnings, sources))
+}
+
+/// Estimates the memory the scene file needs (by part), reading only its XML and its files' headers;
+/// [`load_file_with`] refuses a scene whose estimate exceeds [`LoadOptions::max_memory`] or the
+/// memory available to the process.
+pub fn estimate_memory(
+    path: impl AsRef<Path>,
+    defines: &[(String, String)],
+    options: &LoadOptions,
+) -> Result<memory::MemoryEstimate, SceneError> {
+    let path = path.as_ref();
+    let mut reader = xml::Reader::new(defines);
+    let (root, resolver) = reader.read_file(path, None, &Resolver::default())?;
+    Ok(memory::estimate(
+        &root,
+        &resolver,
+        options.resolution,
+        path.parent(),
+    ))
 }
 
 /// Loads a scene from a string. `file` names it in messages (and gives the scene its name);

@@ -242,6 +242,7 @@ fn resolution_option_is_the_edited_film() {
     std::fs::write(&path, file(64, 32)).unwrap();
     let options = snell_scene::LoadOptions {
         resolution: Some((30, 60)),
+        ..Default::default()
     };
     let (s, _) = snell_scene::load_file_with(&path, &[], &options).unwrap();
     let (edited, _) = load_str(&file(30, 60), "t.xml", &dir, &[]).unwrap();

@@ -215,3 +215,55 @@ fn read_hdr(path: &Path) -> Result<Image, RenderError> {
             .collect(),
     })
 }
+
+/// A texture file's width and height, read from its header without decoding it (for memory
+/// estimates before loading): `.exr` (the first layer), `.hdr`, `.png`, `.jpg`, `.jpeg`.
+pub fn image_file_size(path: &Path) -> Result<(u32, u32), RenderError> {
+    let io = |source| RenderError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    match extension(path).as_str() {
+        "exr" => {
+            let meta = exr::meta::MetaData::read_from_file(path, false).map_err(|e| {
+                RenderError::Image {
+                    path: path.to_path_buf(),
+                    message: e.to_string(),
+                }
+            })?;
+            let size =
+                meta.headers
+                    .first()
+                    .map(|h| h.layer_size)
+                    .ok_or_else(|| RenderError::Image {
+                        path: path.to_path_buf(),
+                        message: "no layer".into(),
+                    })?;
+            Ok((size.width() as u32, size.height() as u32))
+        }
+        "hdr" => {
+            // The resolution line ("-Y H +X W") ends the header.
+            use std::io::BufRead;
+            let f = std::io::BufReader::new(std::fs::File::open(path).map_err(io)?);
+            for line in f.split(b'\n').take(1000) {
+                let line = String::from_utf8_lossy(&line.map_err(io)?).into_owned();
+                let w: Vec<&str> = line.split_whitespace().collect();
+                if let [_, h, _, wd] = w.as_slice()
+                    && let (Ok(h), Ok(wd)) = (h.parse::<u32>(), wd.parse::<u32>())
+                {
+                    return Ok((wd, h));
+                }
+            }
+            Err(RenderError::Image {
+                path: path.to_path_buf(),
+                message: "no resolution line in the Radiance header".into(),
+            })
+        }
+        _ => image::ImageReader::open(path)
+            .map_err(io)?
+            .with_guessed_format()
+            .map_err(io)?
+            .into_dimensions()
+            .map_err(|e| image_error(path, e)),
+    }
+}

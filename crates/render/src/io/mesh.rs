@@ -265,3 +265,60 @@ impl<R: BufRead> BufRead for LineCounter<R> {
         self.inner.consume(amt);
     }
 }
+
+/// A mesh file's size, read without loading it (for memory estimates before loading).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MeshFileSize {
+    /// Vertices (positions) in the file.
+    pub vertices: u64,
+    /// Triangles after polygons are triangulated as fans (for PLY: one per face, as the face sizes
+    /// are only known by reading the faces).
+    pub triangles: u64,
+}
+
+/// Counts a mesh file's vertices and triangles without building it: OBJ by one pass over its lines
+/// (`v` lines; each `f` line of n vertices gives n − 2 triangles), PLY from its header's `element
+/// vertex` and `element face` counts.
+pub fn mesh_file_size(path: &Path) -> Result<MeshFileSize, RenderError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let reader = BufReader::new(open(path)?);
+    let mut size = MeshFileSize::default();
+    match ext.as_deref() {
+        Some("obj") => {
+            for line in reader.split(b'\n') {
+                let line = line.map_err(|e| mesh_err(path, e.to_string()))?;
+                let mut words = line
+                    .split(|b| b.is_ascii_whitespace())
+                    .filter(|w| !w.is_empty());
+                match words.next() {
+                    Some(b"v") => size.vertices += 1,
+                    Some(b"f") => size.triangles += (words.count() as u64).saturating_sub(2),
+                    _ => {}
+                }
+            }
+        }
+        Some("ply") => {
+            for line in reader.split(b'\n').take(10_000) {
+                let line = line.map_err(|e| mesh_err(path, e.to_string()))?;
+                let text = String::from_utf8_lossy(&line);
+                let words: Vec<&str> = text.split_whitespace().collect();
+                match words.as_slice() {
+                    ["element", "vertex", n] => size.vertices = n.parse().unwrap_or(0),
+                    ["element", "face", n] => size.triangles = n.parse().unwrap_or(0),
+                    ["end_header"] => break,
+                    _ => {}
+                }
+            }
+        }
+        _ => {
+            return Err(mesh_err(
+                path,
+                "unknown mesh format (expected .obj or .ply)",
+            ));
+        }
+    }
+    Ok(size)
+}

@@ -5,4 +5,5 @@
 mod image;
 mod mesh;
 
-pub use image::{read_exr_rgb, read_image_rgb, write_image};
+pub use image::{image_file_size, read_exr_rgb, read_image_rgb, write_image};
+pub use mesh::{MeshFileSize, mesh_file_size};
