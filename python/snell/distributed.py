@@ -20,6 +20,7 @@ starts a local one. ``address="auto"`` requires a running cluster; ``"ray://host
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import re
 import socket
@@ -82,6 +83,7 @@ def _read_xml(
     seen: set[Path],
     folders: set[Path],
     plugin_names: list[str],
+    absolute: set[Path],
     depth: int = 0,
 ) -> list[Path]:
     """Reads one XML file with the file-lookup rules of Mitsuba 3.9 (and snell's loader, see
@@ -89,7 +91,8 @@ def _read_xml(
     front; each ``<path>`` directly in its ``<scene>`` puts a folder in front from then on; includes and
     spectrum files resolve where they stand with that list. Every other attribute value is collected
     in ``plugin_names``: plugin files (meshes, textures) resolve later with the main file's list.
-    Returns the file's final folder list."""
+    Files and folders named by absolute paths go into ``absolute`` too. Returns the file's final
+    folder list."""
     dirs = [xml_path.parent] + [d for d in parent_dirs if d != xml_path.parent]
     if xml_path in seen or depth > 16:
         return dirs
@@ -105,22 +108,31 @@ def _read_xml(
     top = {id(c) for c in root}
     for e in root.iter():
         if e.tag == "path" and id(e) in top:
-            found = _lookup(dirs, _substitute(e.get("value", ""), params).strip())
+            value = _substitute(e.get("value", ""), params).strip()
+            found = _lookup(dirs, value)
             if found is not None and found.is_dir():
                 found = found.resolve()
                 folders.add(found)
+                if Path(value).is_absolute():
+                    absolute.add(found)
                 dirs = [found] + [d for d in dirs if d != found]
             continue
         if e.tag == "include":
-            found = _lookup(dirs, _substitute(e.get("filename", ""), params).strip())
+            value = _substitute(e.get("filename", ""), params).strip()
+            found = _lookup(dirs, value)
             if found is not None and found.is_file():
+                if Path(value).is_absolute():
+                    absolute.add(found.resolve())
                 _read_xml(found.resolve(), defines, params, dirs, seen, folders, plugin_names,
-                          depth + 1)
+                          absolute, depth + 1)
             continue
         if e.tag == "spectrum" and e.get("filename"):
-            found = _lookup(dirs, _substitute(e.get("filename", ""), params).strip())
+            value = _substitute(e.get("filename", ""), params).strip()
+            found = _lookup(dirs, value)
             if found is not None and found.is_file():
                 seen.add(found.resolve())
+                if Path(value).is_absolute():
+                    absolute.add(found.resolve())
             continue
         for key, value in e.attrib.items():
             if key in ("name", "type", "id", "version") or not value or "\n" in value:
@@ -130,19 +142,28 @@ def _read_xml(
 
 
 def _referenced_files(
-    xml_path: Path, defines: Mapping[str, str], seen: set[Path], folders: set[Path] | None = None
+    xml_path: Path,
+    defines: Mapping[str, str],
+    seen: set[Path],
+    folders: set[Path] | None = None,
+    absolute: set[Path] | None = None,
 ) -> None:
     """Adds to ``seen`` the scene file and every file it references after ``$name`` substitution:
     included XML files, spectrum files, and plugin files (meshes, textures, environment maps), each
-    looked up as snell's loader and Mitsuba 3 look it up; ``folders`` gets the ``<path>`` folders."""
+    looked up as snell's loader and Mitsuba 3 look it up; ``folders`` gets the ``<path>`` folders and
+    ``absolute`` the files and folders named by absolute paths."""
     params = dict(defines)
     plugin_names: list[str] = []
     folders = set() if folders is None else folders
-    main_dirs = _read_xml(xml_path.resolve(), defines, params, [], seen, folders, plugin_names)
+    absolute = set() if absolute is None else absolute
+    main_dirs = _read_xml(xml_path.resolve(), defines, params, [], seen, folders, plugin_names,
+                          absolute)
     for value in plugin_names:
         found = _lookup(main_dirs, value)
         if found is not None and found.is_file():
             seen.add(found.resolve())
+            if Path(value).is_absolute():
+                absolute.add(found.resolve())
 
 
 @dataclass(frozen=True)
@@ -157,7 +178,9 @@ class SceneBundle:
     """The scene file's path relative to the bundle root."""
     files: Mapping[str, bytes] = field(repr=False)
     """Relative path (``/``-separated) → content, the scene file included; a path ending in ``/`` is a
-    folder (a ``<path>`` folder that must exist)."""
+    folder (a ``<path>`` folder that must exist). Files and folders the scene names by absolute paths
+    are under ``__abs__/`` followed by their absolute path, and are remapped there when loaded
+    (:meth:`remap`)."""
     digest: str = ""
     """SHA-256 over the paths and contents: the cache key of the loaded scene on workers."""
 
@@ -176,21 +199,33 @@ class SceneBundle:
         sets = [defaults] if isinstance(defaults, Mapping) else list(defaults) or [{}]
         seen: set[Path] = set()
         folders: set[Path] = set()
+        absolute: set[Path] = set()
         for d in sets:
-            _referenced_files(scene_path, _defines(d), seen, folders)
+            _referenced_files(scene_path, _defines(d), seen, folders, absolute)
         seen.update(Path(p).resolve() for p in extra_files)
         scene = scene_path.resolve()
-        root = Path(os.path.commonpath([str(p.parent) for p in seen] + [str(f) for f in folders]))
+
+        def named_absolutely(p: Path) -> bool:
+            return p != scene and any(p == a or a in p.parents for a in absolute)
+
+        relative = [p for p in seen if not named_absolutely(p)]
+        rel_folders = [f for f in folders if not named_absolutely(f)]
+        root = Path(os.path.commonpath([str(p.parent) for p in relative] + [str(f) for f in rel_folders]))
+
+        def key(p: Path) -> str:
+            # Named by an absolute path: kept under __abs__/, remapped on the workers.
+            return "__abs__/" + p.as_posix().lstrip("/") if named_absolutely(p) else p.relative_to(root).as_posix()
+
         files = {}
         h = hashlib.sha256()
         for p in sorted(seen):
-            rel = p.relative_to(root).as_posix()
+            rel = key(p)
             files[rel] = p.read_bytes()
             h.update(rel.encode() + b"\0" + hashlib.sha256(files[rel]).digest())
         # <path> folders must exist on the workers even if no bundled file lies in them: an entry
         # ending in "/" stands for a folder.
         for f in sorted(folders):
-            rel = f.relative_to(root).as_posix().rstrip("/") + "/"
+            rel = key(f).rstrip("/") + "/"
             if rel != "./" and rel not in files:
                 files[rel] = b""
                 h.update(rel.encode() + b"\0")
@@ -200,6 +235,13 @@ class SceneBundle:
     def nbytes(self) -> int:
         """Total size of the files."""
         return sum(len(b) for b in self.files.values())
+
+    def remap(self, directory: str | os.PathLike) -> list[tuple[str, str]]:
+        """The loader's ``remap`` for the bundle materialised under ``directory``: absolute names
+        are read from ``directory/__abs__``."""
+        if any(k.startswith("__abs__/") for k in self.files):
+            return [("/", str(Path(directory) / "__abs__"))]
+        return []
 
     def materialise(self, directory: str | os.PathLike) -> Path:
         """Writes the files under ``directory`` and returns the scene file's path there."""
@@ -233,7 +275,8 @@ def _scene_from_bundle(bundle: SceneBundle, defines: Mapping[str, str]):
             _DIRS.popitem(last=False)[1].cleanup()
     _DIRS.move_to_end(bundle.digest)
     path = Path(_DIRS[bundle.digest].name) / bundle.scene
-    scene, _warnings = _native.load_scene_file(str(path), dict(defines))
+    remap = bundle.remap(_DIRS[bundle.digest].name)
+    scene, _warnings = _native.load_scene_file(str(path), dict(defines), remap)
     _SCENES[key] = scene
     while len(_SCENES) > _CACHE_SIZE:
         _SCENES.popitem(last=False)
@@ -368,8 +411,10 @@ def _run_frames(
     threads_per_task: int | None,
     ray_init: Mapping[str, Any] | None,
     before_task: Callable[[int], None] | None,
+    checkpoint_dir: str | os.PathLike | None = None,
 ) -> list[bytes]:
-    """Renders each frame (a mapping of defines) of the bundle's scene; returns the merged films."""
+    """Renders each frame (a mapping of defines) of the bundle's scene; returns the merged films.
+    With ``checkpoint_dir``, finished pieces are kept there and not rendered again."""
     ray = _ray()
     # Load every frame's scene on the driver from the bundle, as workers will: this validates the scene
     # and that the bundle holds every file before any task is sent, and gives resolution and spp.
@@ -383,22 +428,32 @@ def _run_frames(
                      max_depth=max_depth, threads=threads_per_task, crop=crop, samples=samples)
             )
             owners.append(f)
-    _connect(address, ray_init)
-    bundle_ref = ray.put(bundle)
+    results: list[bytes | None] = [None] * len(jobs)
+    store = None
+    if checkpoint_dir is not None:
+        store = _CheckpointDir(Path(checkpoint_dir), bundle, frames, jobs)
+        for index, film in store.finished().items():
+            results[index] = film
+    todo = [j for j in jobs if results[j["index"]] is None]
+    report = _progress_printer(progress)
+    done = len(jobs) - len(todo)
+    report(done, len(jobs))
+    if todo:
+        _connect(address, ray_init)
+        bundle_ref = ray.put(bundle)
     remote = _remote().options(num_cpus=cpus_per_task, max_retries=max_retries, retry_exceptions=False)
     pending = {
         remote.remote(bundle_ref, dict(frames[owners[j["index"]]]), j, before_task): j["index"]
-        for j in jobs
+        for j in todo
     }
-    report = _progress_printer(progress)
-    results: list[bytes | None] = [None] * len(jobs)
-    done = 0
-    report(0, len(jobs))
     try:
         while pending:
             ready, _ = ray.wait(list(pending), num_returns=1)
             for ref in ready:
-                results[pending.pop(ref)] = ray.get(ref)
+                index = pending.pop(ref)
+                results[index] = ray.get(ref)
+                if store is not None:
+                    store.save(index, results[index])
                 done += 1
             report(done, len(jobs))
     except BaseException:
@@ -410,6 +465,66 @@ def _run_frames(
         parts = [r for r, o in zip(results, owners) if o == f]
         merged.append(_native.merge_partials(parts))
     return merged
+
+
+_CHECKPOINT_FORMAT = "snell-distributed-checkpoint 1"
+
+
+class _CheckpointDir:
+    """A folder of finished pieces: ``manifest.json`` (what render they belong to: the format,
+    snell's version, the bundle's digest, every frame's definitions and every piece's job) and one
+    ``piece-NNNNNN.film`` per finished piece (the partial film's bytes), each written atomically
+    (temporary file, fsync, rename), so a driver killed at any moment leaves only whole pieces."""
+
+    def __init__(self, folder: Path, bundle: SceneBundle, frames, jobs) -> None:
+        self.folder = folder
+        manifest = {
+            "format": _CHECKPOINT_FORMAT,
+            "version": _native.__version__,
+            "bundle": bundle.digest,
+            "frames": [dict(sorted(f.items())) for f in frames],
+            "jobs": [{k: (list(v) if isinstance(v, tuple) else v) for k, v in j.items()} for j in jobs],
+        }
+        folder.mkdir(parents=True, exist_ok=True)
+        path = folder / "manifest.json"
+        if path.exists():
+            try:
+                old = json.loads(path.read_text())
+            except (OSError, ValueError) as e:
+                raise ValueError(f"checkpoint_dir {folder}: unreadable manifest.json ({e})") from e
+            if old != manifest:
+                what = next(
+                    (k for k in ("format", "version", "bundle", "frames", "jobs") if old.get(k) != manifest[k]),
+                    "contents",
+                )
+                names = {"bundle": "scene files", "jobs": "split, spp, seed or integrator"}
+                raise ValueError(
+                    f"checkpoint_dir {folder} holds pieces of another render (its {names.get(what, what)} "
+                    "differ from this one's); use another folder, or delete it to start again"
+                )
+        else:
+            self._write(path, json.dumps(manifest).encode())
+
+    def finished(self) -> dict[int, bytes]:
+        out = {}
+        for p in self.folder.glob("piece-*.film"):
+            try:
+                out[int(p.stem.split("-")[1])] = p.read_bytes()
+            except (ValueError, OSError):
+                continue
+        return out
+
+    def save(self, index: int, film: bytes) -> None:
+        self._write(self.folder / f"piece-{index:06}.film", film)
+
+    @staticmethod
+    def _write(path: Path, data: bytes) -> None:
+        tmp = path.with_name(path.name + ".tmp")
+        with open(tmp, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
 
 
 def render(
@@ -429,6 +544,7 @@ def render(
     threads_per_task: int | None = 1,
     ray_init: Mapping[str, Any] | None = None,
     partial: bool = False,
+    checkpoint_dir: str | os.PathLike | None = None,
     _before_task: Callable[[int], None] | None = None,
 ):
     """Renders one frame across a Ray cluster; returns float32 (height, width, 3), the same bits as
@@ -441,13 +557,16 @@ def render(
     callable ``progress(done, total)``). Tasks lost to a dead worker or node are retried up to
     ``max_retries`` times; the image is still identical. ``ray_init``: extra ``ray.init`` arguments when
     this call connects. ``partial=True`` returns the merged partial film as bytes instead.
+    ``checkpoint_dir``: a folder where each finished piece is kept (with a manifest of the render);
+    a driver restarted with the same folder and arguments renders only the missing pieces, and the
+    image is still identical (another render's folder is refused).
     Raises :class:`ClusterUnavailable` when the cluster cannot be reached.
     """
     d = _defines(defaults or {})
     bundle = scene_path if isinstance(scene_path, SceneBundle) else SceneBundle.read(scene_path, d)
     (film,) = _run_frames(
         bundle, [d], spp, seed, integrator, max_depth, tiles, sample_batches, address, progress,
-        max_retries, cpus_per_task, threads_per_task, ray_init, _before_task,
+        max_retries, cpus_per_task, threads_per_task, ray_init, _before_task, checkpoint_dir,
     )
     return film if partial else _native.partial_to_array(film)
 
@@ -471,6 +590,7 @@ def render_frames(
     cpus_per_task: float = 1,
     threads_per_task: int | None = 1,
     ray_init: Mapping[str, Any] | None = None,
+    checkpoint_dir: str | os.PathLike | None = None,
     _before_task: Callable[[int], None] | None = None,
 ):
     """Renders the frames of an animation across a Ray cluster, all frames' tasks in flight at once.
@@ -479,7 +599,8 @@ def render_frames(
     applied over ``defaults``. Returns the images (float32 (height, width, 3)) in frame order, or with
     ``output`` (a pattern such as ``"frame_{:04}.exr"``, formatted with the frame number) writes them
     (``.exr``: a mergeable partial film with R, G, B; ``.png``: 8-bit sRGB) and returns the paths.
-    Each frame is bit-identical to :func:`snell.render` of that frame. Other arguments as :func:`render`.
+    Each frame is bit-identical to :func:`snell.render` of that frame. Other arguments (``checkpoint_dir``
+    among them) as :func:`render`.
     """
     base = _defines(defaults or {})
     per_frame = [{**base, **_defines(f)} for f in frames]
@@ -490,7 +611,7 @@ def render_frames(
     )
     films = _run_frames(
         bundle, per_frame, spp, seed, integrator, max_depth, tiles, sample_batches, address, progress,
-        max_retries, cpus_per_task, threads_per_task, ray_init, _before_task,
+        max_retries, cpus_per_task, threads_per_task, ray_init, _before_task, checkpoint_dir,
     )
     if output is None:
         return [_native.partial_to_array(f) for f in films]

@@ -92,15 +92,22 @@ fn defines(d: HashMap<String, String>) -> Vec<(String, String)> {
 }
 
 /// Loads a Mitsuba XML scene file with `-D`-style `defines`; returns the scene and the warnings.
+/// `remap`: `(from, to)` absolute path prefixes replaced before files are looked up (the Ray workers'
+/// copies of assets named by absolute paths).
 #[pyfunction]
-#[pyo3(signature = (path, defines=HashMap::new()))]
+#[pyo3(signature = (path, defines=HashMap::new(), remap=Vec::new()))]
 fn load_scene_file(
     py: Python<'_>,
     path: PathBuf,
     defines: HashMap<String, String>,
+    remap: Vec<(PathBuf, PathBuf)>,
 ) -> PyResult<Loaded> {
     let d = self::defines(defines);
-    loaded(py.detach(|| snell_scene::load_file(&path, &d)))
+    let options = snell_scene::LoadOptions {
+        remap,
+        ..Default::default()
+    };
+    loaded(py.detach(|| snell_scene::load_file_with(&path, &d, &options)))
 }
 
 /// Loads a scene from XML text; relative file names resolve against `base_dir`; `file` names the text in

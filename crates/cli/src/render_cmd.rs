@@ -233,6 +233,7 @@ fn load_scene(
                 &snell_scene::LoadOptions {
                     resolution: res,
                     max_memory,
+                    ..Default::default()
                 },
             )
             .map_err(|e| BadInput(e.to_string()))?;

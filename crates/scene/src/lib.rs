@@ -177,6 +177,10 @@ pub struct LoadOptions {
     /// scene estimated to need more is refused before its meshes and textures are read
     /// ([`estimate_memory`]).
     pub max_memory: Option<u64>,
+    /// Absolute path prefixes to replace, `(from, to)`, the first match wins: a file the scene names
+    /// by an absolute path under `from` is read from under `to` (`snell.distributed` ships such
+    /// files to its workers and remaps them there).
+    pub remap: Vec<(PathBuf, PathBuf)>,
 }
 
 /// [`load_file`] with [`LoadOptions`].
@@ -199,7 +203,8 @@ pub fn load_file_sources(
 ) -> Result<(Scene, Vec<Warning>, Vec<PathBuf>), SceneError> {
     let path = path.as_ref();
     let mut reader = xml::Reader::new(defines);
-    let (root, resolver) = reader.read_file(path, None, &Resolver::default())?;
+    let start = Resolver::with_remap(options.remap.clone());
+    let (root, resolver) = reader.read_file(path, None, &start)?;
     reader.finish(&root.loc);
     let name = path
         .file_stem()
@@ -229,7 +234,8 @@ pub fn estimate_memory(
 ) -> Result<memory::MemoryEstimate, SceneError> {
     let path = path.as_ref();
     let mut reader = xml::Reader::new(defines);
-    let (root, resolver) = reader.read_file(path, None, &Resolver::default())?;
+    let start = Resolver::with_remap(options.remap.clone());
+    let (root, resolver) = reader.read_file(path, None, &start)?;
     Ok(memory::estimate(
         &root,
         &resolver,

@@ -27,9 +27,19 @@ pub(crate) struct Resolver {
     /// during one load (each file's list starts as a copy of its includer's): the files the scene was
     /// read from, for checkpoints' scene digest.
     found: Rc<RefCell<Vec<PathBuf>>>,
+    /// Absolute path prefixes replaced before lookup (`LoadOptions::remap`), the first match wins.
+    remap: Rc<Vec<(PathBuf, PathBuf)>>,
 }
 
 impl Resolver {
+    /// A resolver with no folders that replaces the absolute path prefixes of `remap`.
+    pub fn with_remap(remap: Vec<(PathBuf, PathBuf)>) -> Resolver {
+        Resolver {
+            remap: Rc::new(remap),
+            ..Resolver::default()
+        }
+    }
+
     /// Puts `dir` first (unless it is already first).
     pub fn prepend(&mut self, dir: PathBuf) {
         if self.dirs.first() != Some(&dir) {
@@ -38,11 +48,15 @@ impl Resolver {
         }
     }
 
-    /// The path `name` stands for: itself if absolute, else the first folder holding it.
+    /// The path `name` stands for: itself if absolute (after the remapping of its prefix, if one
+    /// matches), else the first folder holding it.
     pub fn resolve(&self, name: &str) -> PathBuf {
         let p = Path::new(name);
         let path = if p.is_absolute() {
-            p.to_path_buf()
+            self.remap
+                .iter()
+                .find_map(|(from, to)| p.strip_prefix(from).ok().map(|rest| to.join(rest)))
+                .unwrap_or_else(|| p.to_path_buf())
         } else {
             self.dirs
                 .iter()

@@ -159,6 +159,7 @@ fn over_the_limit_is_refused_naming_the_largest_part() {
         &LoadOptions {
             resolution: Some((30000, 30000)),
             max_memory: Some(1 << 30),
+            ..Default::default()
         },
     )
     .unwrap_err()
