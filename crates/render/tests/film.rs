@@ -1,8 +1,8 @@
-//! The film, the render driver, image I/O and filter sampling: exact merging, determinism, formats.
+//! The film, the render driver and image I/O: exact merging, determinism, formats.
 
 use std::path::PathBuf;
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 use snell_render::camera::{Camera, FovAxis};
 use snell_render::core::Ray;
 use snell_render::core::image::{Image, encode_srgb8, image_stats, rmse};
@@ -270,10 +270,12 @@ fn partial_exr_round_trip_is_exact_and_merges() {
     assert_eq!(back.meta().seed, 1234);
     assert_eq!(back.meta().sample_range(), Some(1..6));
 
-    // Any EXR reader sees the mean as R, G, B over the data window.
+    // Any EXR reader sees the developed values as R, G, B over the data window: the crop and the
+    // Gaussian's 2-pixel margin.
+    assert_eq!(a.window(), [1, 3, 31, 24]);
     let view = read_exr_rgb(&path).unwrap();
-    assert_eq!((view.width, view.height), (26, 17));
-    assert_eq!(bits(&view.pixels), bits(&a.to_rgb()));
+    assert_eq!((view.width, view.height), (30, 21));
+    assert_eq!(bits(&view.pixels), bits(&a.window_rgb()));
 
     // Files from two sample ranges merge to exactly the in-memory result.
     let b = render_with(
@@ -356,7 +358,23 @@ fn nan_negative_and_infinite_samples_are_dropped_and_counted() {
             Color::ONE
         }
     };
-    let (film, stats) = render_with(&cam, &settings(), bad).unwrap();
+    // With the pixel box each pixel's value is the mean of its own samples, known exactly; with the
+    // Gaussian the same samples are dropped and counted, and every value is a weighted mean of 0s
+    // and 1s.
+    let pixel_box = RenderSettings {
+        filter: Filter::BOX,
+        ..settings()
+    };
+    let (gauss, gauss_stats) = render_with(&cam, &settings(), bad).unwrap();
+    assert!(
+        gauss
+            .full_image()
+            .pixels
+            .iter()
+            .all(|c| c.min_element() >= 0.0 && c.max_element() <= 1.0 + 1e-6)
+    );
+    let (film, stats) = render_with(&cam, &pixel_box, bad).unwrap();
+    assert_eq!(gauss_stats.nonfinite, stats.nonfinite);
     // Replay the generator: the driver draws 2D filter, 2D lens, then the integrator's draw.
     let mut expected = 0u64;
     for y in 0..H {
@@ -373,6 +391,7 @@ fn nan_negative_and_infinite_samples_are_dropped_and_counted() {
                 }
             }
             assert_eq!(film.pixel_count(x, y), Some(SPP));
+            assert_eq!(gauss.pixel_count(x, y), Some(SPP));
             let mean = film.full_image().get(x, y);
             assert_eq!(
                 mean,
@@ -619,72 +638,4 @@ fn image_stats_and_rmse() {
         pixels: vec![Color::ZERO, Color::ZERO],
     };
     assert!((rmse(&b, &c).unwrap() - (9.0f64 / 6.0).sqrt()).abs() < 1e-12);
-}
-
-/// The probability of `[a, b)` under the filter's 1D profile, by the midpoint rule.
-fn bin_probability(f: &Filter, a: f32, b: f32) -> f64 {
-    let n = 64;
-    (0..n)
-        .map(|k| f64::from(f.pdf_1d(a + (b - a) * (k as f32 + 0.5) / n as f32)))
-        .sum::<f64>()
-        * f64::from(b - a)
-        / n as f64
-}
-
-#[test]
-fn filter_offsets_follow_the_filter_profile() {
-    let filters = [
-        Filter::BOX,
-        Filter::Box { radius: 1.5 },
-        Filter::TENT,
-        Filter::Tent { radius: 2.0 },
-        Filter::GAUSSIAN,
-        Filter::Gaussian {
-            stddev: 1.0,
-            radius: 1.5,
-        },
-    ];
-    let draws = 200_000u32;
-    let bins = 40;
-    for f in filters {
-        let r = f.radius();
-        // The profile integrates to 1.
-        let total = bin_probability(&f, -r, r);
-        assert!((total - 1.0).abs() < 1e-3, "{f:?}: ∫pdf = {total}");
-        let mut hist_x = vec![0u32; bins];
-        let mut hist_y = vec![0u32; bins];
-        for i in 0..draws {
-            let mut s = Sampler::new(5, i % 1000, i / 1000, 0);
-            let o = f.sample(s.next_2d());
-            assert!(o.x.abs() <= r && o.y.abs() <= r, "{f:?}: {o}");
-            let bin = |v: f32| (((v + r) / (2.0 * r) * bins as f32) as usize).min(bins - 1);
-            hist_x[bin(o.x)] += 1;
-            hist_y[bin(o.y)] += 1;
-        }
-        for (axis, hist) in [("x", &hist_x), ("y", &hist_y)] {
-            let mut chi2 = 0.0;
-            for (k, &count) in hist.iter().enumerate() {
-                let a = -r + 2.0 * r * k as f32 / bins as f32;
-                let b = -r + 2.0 * r * (k + 1) as f32 / bins as f32;
-                let expected = bin_probability(&f, a, b) * f64::from(draws);
-                let got = f64::from(count);
-                assert!(
-                    (got - expected).abs() <= 6.0 * expected.sqrt() + 3.0,
-                    "{f:?} {axis} bin {k}: {got} vs {expected:.1}"
-                );
-                if expected > 5.0 {
-                    chi2 += (got - expected).powi(2) / expected;
-                }
-            }
-            // 40 bins: chi-square far above ~80 means the shape is wrong.
-            assert!(chi2 < 90.0, "{f:?} {axis}: chi² = {chi2:.1}");
-        }
-    }
-    // The box filter of radius 0.5 keeps samples inside their own pixel.
-    for i in 0..10_000 {
-        let mut s = Sampler::new(1, i, 0, 0);
-        let o = Filter::default().sample(s.next_2d());
-        assert!(o.x >= -0.5 && o.x <= 0.5 && o.y >= -0.5 && o.y <= 0.5);
-    }
-    assert_eq!(Filter::default().pdf(Vec2::ZERO), 1.0);
 }

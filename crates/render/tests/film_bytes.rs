@@ -4,7 +4,7 @@ use glam::Vec3;
 use snell_render::Color;
 use snell_render::camera::{Camera, FovAxis};
 use snell_render::core::Ray;
-use snell_render::film::Film;
+use snell_render::film::{Film, Filter};
 use snell_render::render::{RenderSettings, render_with};
 use snell_render::sampling::Sampler;
 
@@ -28,6 +28,8 @@ fn part(crop: [u32; 4], samples: std::ops::Range<u32>) -> Film {
         crop: Some(crop),
         samples: Some(samples),
         threads: Some(1),
+        // A splatting filter: the films of the crops overlap in their margins.
+        filter: Filter::GAUSSIAN,
         ..RenderSettings::default()
     };
     render_with(&camera(), &settings, radiance).unwrap().0
@@ -73,11 +75,19 @@ fn bad_bytes_are_refused() {
     let mut magic = bytes.clone();
     magic[0] ^= 1;
     assert!(Film::from_bytes(&magic).is_err());
+    // Version 1 (before the splatting film) is refused with a clear message; so is any other.
     let mut version = bytes.clone();
-    version[8] = 2;
+    version[8] = 1;
+    let e = Film::from_bytes(&version).unwrap_err().to_string();
+    assert!(e.contains("version 1") && e.contains("re-render"), "{e}");
+    version[8] = 3;
     assert!(Film::from_bytes(&version).is_err());
-    // A piece outside the crop: x0 of the first piece (byte 52) set beyond the crop's x1 = 10.
+    // A crop outside the data window (crop x0 at byte 24, window x0 at byte 40).
+    let mut window = bytes.clone();
+    window[40..44].copy_from_slice(&3u32.to_le_bytes());
+    assert!(Film::from_bytes(&window).is_err());
+    // A piece outside the crop: x0 of the first piece (byte 68) set beyond the crop's x1 = 10.
     let mut piece = bytes;
-    piece[52..56].copy_from_slice(&11u32.to_le_bytes());
+    piece[68..72].copy_from_slice(&11u32.to_le_bytes());
     assert!(Film::from_bytes(&piece).is_err());
 }

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use super::{FIXED_POINT_BITS, Film, PARTIAL_FORMAT_TAG, Piece, check_crop};
+use super::{FIXED_POINT_BITS, Film, PARTIAL_FORMAT_TAG, Piece};
 use crate::RenderError;
 
 impl Film {
@@ -13,10 +13,11 @@ impl Film {
             AnyChannel, AnyChannels, AttributeValue, Encoding, Error, FlatSamples, ImageAttributes,
             IntegerBounds, Layer, LayerAttributes, SmallVec, Text, Vec2, WritableImage,
         };
-        let (w, h) = self.crop_size();
+        let win = self.window;
+        let (w, h) = (win[2] - win[0], win[3] - win[1]);
         let n = self.counts.len();
-        let means = self.to_rgb();
-        let mut channels: Vec<AnyChannel<FlatSamples>> = Vec::with_capacity(10);
+        let means = self.window_rgb();
+        let mut channels: Vec<AnyChannel<FlatSamples>> = Vec::with_capacity(12);
         for (c, name) in ["R", "G", "B"].into_iter().enumerate() {
             let hi: Vec<u32> = self
                 .sums
@@ -35,6 +36,14 @@ impl Film {
             ));
             channels.push(AnyChannel::new(name, FlatSamples::F32(mean)));
         }
+        let w_hi: Vec<u32> = self
+            .weights
+            .iter()
+            .map(|&v| ((v as u64) >> 32) as u32)
+            .collect();
+        let w_lo: Vec<u32> = self.weights.iter().map(|&v| v as u64 as u32).collect();
+        channels.push(AnyChannel::new("W.hi", FlatSamples::U32(w_hi)));
+        channels.push(AnyChannel::new("W.lo", FlatSamples::U32(w_lo)));
         channels.push(AnyChannel::new("N", FlatSamples::U32(self.counts.clone())));
         debug_assert!(channels.iter().all(|c| c.sample_data.len() == n));
 
@@ -54,8 +63,8 @@ impl Film {
             Some(r) => format!("{}..{}", r.start, r.end),
             None => "mixed".to_string(),
         };
-        let mut attributes = LayerAttributes::default()
-            .with_position(Vec2(self.crop[0] as i32, self.crop[1] as i32));
+        let mut attributes =
+            LayerAttributes::default().with_position(Vec2(win[0] as i32, win[1] as i32));
         attributes.software_name = Some(Text::from(concat!(
             "snell-render ",
             env!("CARGO_PKG_VERSION")
@@ -67,6 +76,11 @@ impl Film {
         attributes.other.insert(
             Text::from("snellFixedPoint"),
             AttributeValue::I32(FIXED_POINT_BITS as i32),
+        );
+        let c = self.crop;
+        attributes.other.insert(
+            Text::from("snellCrop"),
+            text(&format!("{},{},{},{}", c[0], c[1], c[2], c[3])),
         );
         attributes
             .other
@@ -138,6 +152,12 @@ impl Film {
         };
         match text_attr("snellFormat") {
             Some(tag) if tag == PARTIAL_FORMAT_TAG => {}
+            Some(tag) if tag == "snell-partial-film 1" => {
+                return Err(bad(format!(
+                    "partial film format {tag:?} (of snell before the splatting film, without filter \
+                     weights) is no longer supported (expected {PARTIAL_FORMAT_TAG:?}): re-render it"
+                )));
+            }
             Some(tag) => {
                 return Err(bad(format!(
                     "partial film format {tag:?} is not supported (expected {PARTIAL_FORMAT_TAG:?})"
@@ -176,14 +196,22 @@ impl Film {
                 "data window starts at {pos:?}, outside the image"
             )));
         }
-        let crop = [
+        let window = [
             pos.x() as u32,
             pos.y() as u32,
             pos.x() as u32 + size.width() as u32,
             pos.y() as u32 + size.height() as u32,
         ];
-        let mut film =
-            Film::new(width, height, crop).map_err(|e| bad(format!("bad windows: {e}")))?;
+        let crop_text =
+            text_attr("snellCrop").ok_or_else(|| bad("missing snellCrop attribute".into()))?;
+        let crop = parse_u32s(&crop_text)
+            .filter(|v| v.len() == 4)
+            .map(|v| [v[0], v[1], v[2], v[3]])
+            .ok_or_else(|| bad(format!("malformed snellCrop {crop_text:?} (x0,y0,x1,y1)")))?;
+        super::check_resolution(width, height).map_err(|e| bad(format!("bad windows: {e}")))?;
+        Film::check_windows(width, height, crop, window)
+            .map_err(|e| bad(format!("bad windows: {e}")))?;
+        let mut film = Film::empty(width, height, crop, window);
         film.meta.seed = seed;
 
         let n = film.counts.len();
@@ -210,26 +238,24 @@ impl Film {
                 s[c] = ((u64::from(hi[i]) << 32) | u64::from(lo[i])) as i64;
             }
         }
+        let w_hi = channel("W.hi")?;
+        let w_lo = channel("W.lo")?;
+        for (i, w) in film.weights.iter_mut().enumerate() {
+            *w = ((u64::from(w_hi[i]) << 32) | u64::from(w_lo[i])) as i64;
+        }
         film.counts.copy_from_slice(channel("N")?);
 
         let pieces_text =
             text_attr("snellPieces").ok_or_else(|| bad("missing snellPieces attribute".into()))?;
         for part in pieces_text.split(';').filter(|p| !p.trim().is_empty()) {
-            let v: Vec<u32> = part
-                .split(',')
-                .map(|x| x.trim().parse::<u32>())
-                .collect::<Result<_, _>>()
-                .map_err(|_| bad(format!("malformed snellPieces entry {part:?}")))?;
+            let v = parse_u32s(part)
+                .ok_or_else(|| bad(format!("malformed snellPieces entry {part:?}")))?;
             let ok = v.len() == 6
                 && v[4] < v[5]
-                && check_crop(width, height, [v[0], v[1], v[2], v[3]]).is_ok()
-                && v[0] >= crop[0]
-                && v[1] >= crop[1]
-                && v[2] <= crop[2]
-                && v[3] <= crop[3];
+                && Film::check_windows(width, height, [v[0], v[1], v[2], v[3]], crop).is_ok();
             if !ok {
                 return Err(bad(format!(
-                    "snellPieces entry {part:?} is not x0,y0,x1,y1,s0,s1 inside the data window"
+                    "snellPieces entry {part:?} is not x0,y0,x1,y1,s0,s1 inside the crop"
                 )));
             }
             film.meta.pieces.push(Piece {
@@ -239,4 +265,11 @@ impl Film {
         }
         Ok(film)
     }
+}
+
+/// Comma-separated `u32`s.
+fn parse_u32s(text: &str) -> Option<Vec<u32>> {
+    text.split(',')
+        .map(|x| x.trim().parse::<u32>().ok())
+        .collect()
 }

@@ -1,54 +1,85 @@
-//! Pixel reconstruction filters, applied by **filter importance sampling**.
+//! Pixel reconstruction filters, applied by **splatting**, as Mitsuba 3 does.
 //!
-//! Instead of splatting each sample into its neighbours with a filter weight (Mitsuba 3's default), the
-//! driver draws the sample's film offset from the filter itself ([`Filter::sample`]) and adds the sample to
-//! its own pixel with weight 1 (pbrt-v4's `FilterSampler`, Ernst et al. 2006). Each pixel's value is then
-//! the filter-weighted average of radiance around its centre, and, crucially for distributed rendering,
-//! a pixel depends on its own samples only: a crop never needs its neighbours' samples, and crops merge
-//! exactly.
+//! A camera sample is taken at a position uniform in its pixel and added to **every** pixel whose
+//! centre lies within the filter radius, with the weight `f(dx)·f(dy)` (`dx`, `dy`: the pixel centre
+//! minus the sample position). A pixel's value is `Σ w·L / Σ w` ([`crate::film`]). The filters are
+//! separable and their 1D profiles are Mitsuba 3's (`src/rfilters/*.cpp`):
 //!
-//! The filters are separable: a 2D offset is two independent 1D draws, `x` from `u.x` and `y` from `u.y`.
+//! | Filter | parameters (Mitsuba 3 names, defaults) | radius | 1D profile `f(x)` for `|x| < radius` |
+//! |---|---|---|---|
+//! | `box` | — | 0.5 | 1 |
+//! | `tent` | `radius` = 1 | `radius` | `max(0, 1 − |x|/r)` |
+//! | `gaussian` | `stddev` = 0.5 | 4·stddev | `max(0, exp(−x²/2σ²) − exp(−r²/2σ²))` |
+//! | `mitchell` | `B` = ⅓, `C` = ⅓ | 2 | the Mitchell–Netravali cubic (1988, eq. 8), signed |
+//! | `catmullrom` | — | 2 | the Mitchell–Netravali cubic with B = 0, C = ½, signed |
+//! | `lanczos` | `lobes` = 3 | `lobes` | `sinc(x)·sinc(x/lobes)`, signed |
 //!
-//! | Filter | parameters (Mitsuba 3 names, defaults) | 1D profile on `[-r, r]` |
-//! |---|---|---|
-//! | `box` | `radius` = 0.5 | constant |
-//! | `tent` | `radius` = 1 | `r − |x|` |
-//! | `gaussian` | `stddev` = 0.5, radius = 4·stddev | `exp(−x²/2σ²)`, truncated at `r` (not shifted to 0 at `r`, as the sampled density needs no shift) |
+//! **Box of radius ½ is not splatted**: its splat covers exactly the sample's own pixel with weight 1,
+//! so the driver adds the sample to its pixel (Mitsuba 3 drops a box filter of radius ½ from its image
+//! block for the same reason). A box of another radius is splatted like the others.
 //!
-//! [`Filter::default`] is the **box** filter of radius 0.5 (one sample anywhere in its pixel), not
-//! Mitsuba's default Gaussian: it gives the sharpest image and the plain pixel average that most tests and
-//! comparisons expect. Scenes imported from Mitsuba XML should pass their `rfilter` (Gaussian when none is
-//! given) explicitly.
+//! **Tabulated weights.** Like Mitsuba 3's scalar variants (`ReconstructionFilter::eval_discretized`),
+//! the film does not evaluate the profile per splat but looks it up in a table of 31 values
+//! `f(r·i/31)`, `i = 0..31`, indexed by `⌊|x|·31/r⌋` (and 0 from `|x| ≥ r` on): [`FilterTable`]. The
+//! table costs one comparison and one load per weight, and gives the same weights as the references.
 //!
-//! ```xml
-//! <rfilter type="gaussian"><float name="stddev" value="0.5"/></rfilter>
-//! ```
+//! **Why not filter importance sampling (pbrt-v4).** Earlier versions drew each sample's film offset
+//! from the filter and added it to its own pixel only. That estimates the same filtered image, but each
+//! pixel then averages only its own samples instead of every sample within the filter's footprint, so
+//! its noise is larger (about √π× the RMSE for the default Gaussian, which kept four real scenes from
+//! agreeing with Mitsuba 3), and signed filters (`mitchell`, `lanczos`) would need signed sample
+//! weights anyway. Splatting needs a margin of the filter radius around tiles and crops (see
+//! [`crate::render`]), which the fixed-point film merges exactly; importance sampling is therefore not
+//! kept.
+//!
+//! [`Filter::default`] is the **box** filter (one sample per pixel, the plain pixel average most tests
+//! expect), not Mitsuba's default Gaussian: scenes imported from Mitsuba XML pass their `rfilter`
+//! (Gaussian when none is given) explicitly.
 
-use std::f64::consts::{PI, SQRT_2};
-
-use glam::Vec2;
+use std::f32::consts::PI;
 
 use crate::RenderError;
+
+/// Entries of a [`FilterTable`] before its final 0 (Mitsuba 3's `MI_FILTER_RESOLUTION`).
+pub const FILTER_RESOLUTION: usize = 31;
+
+/// Largest accepted filter radius in pixels.
+pub const MAX_FILTER_RADIUS: f32 = 16.0;
 
 /// A separable reconstruction filter. Offsets are in pixels.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Filter {
-    /// Uniform offsets in `[-radius, radius]²`. Radius 0.5 covers exactly the pixel.
+    /// Constant weight on `[-radius, radius]`. Radius ½ covers exactly the pixel (and is not splatted).
     Box {
         /// Half-width in pixels (Mitsuba 3's `box` has 0.5).
         radius: f32,
     },
-    /// The triangle (tent) filter `max(0, r − |x|)` per axis.
+    /// The triangle (tent) filter `max(0, 1 − |x|/r)` per axis.
     Tent {
         /// Half-width in pixels (Mitsuba 3's `tent` default: 1).
         radius: f32,
     },
-    /// A Gaussian truncated at `radius`.
+    /// A Gaussian shifted down to reach 0 at `radius`.
     Gaussian {
         /// Standard deviation in pixels (Mitsuba 3's default: 0.5).
         stddev: f32,
         /// Truncation radius in pixels (Mitsuba 3 uses 4·stddev).
         radius: f32,
+    },
+    /// The Mitchell–Netravali cubic of radius 2 (Mitchell & Netravali 1988, "Reconstruction filters in
+    /// computer graphics", eq. 8). Negative lobes for `B < 1`.
+    Mitchell {
+        /// `B` (Mitsuba 3's default: ⅓).
+        b: f32,
+        /// `C` (Mitsuba 3's default: ⅓).
+        c: f32,
+    },
+    /// The Catmull–Rom spline: the Mitchell–Netravali cubic with `B = 0`, `C = ½`.
+    CatmullRom,
+    /// The Lanczos-windowed sinc `sinc(πx)·sinc(πx/lobes)` of radius `lobes`. Signed.
+    Lanczos {
+        /// Number of lobes, which is the radius in pixels (Mitsuba 3's default: 3).
+        lobes: u32,
     },
 }
 
@@ -59,69 +90,21 @@ impl Default for Filter {
     }
 }
 
-/// The error function erf(x), by Numerical Recipes' Chebyshev fit of erfc (fractional error below
-/// 1.2·10⁻⁷ everywhere).
-fn erf(x: f64) -> f64 {
-    let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let poly = -z * z - 1.265_512_23
-        + t * (1.000_023_68
-            + t * (0.374_091_96
-                + t * (0.096_784_18
-                    + t * (-0.186_288_06
-                        + t * (0.278_868_07
-                            + t * (-1.135_203_98
-                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
-    let erfc = t * poly.exp();
-    if x >= 0.0 { 1.0 - erfc } else { erfc - 1.0 }
-}
-
-/// The inverse error function on (−1, 1), by Giles' (2010) single-precision polynomial fits, refined by
-/// two Newton steps on [`erf`].
-fn erf_inv(a: f64) -> f64 {
-    let a = a.clamp(-1.0 + 1e-15, 1.0 - 1e-15);
-    let mut w = -((1.0 - a) * (1.0 + a)).ln();
-    let p = if w < 5.0 {
-        w -= 2.5;
-        let mut p = 2.810_226_36e-08;
-        for c in [
-            3.432_739_39e-07,
-            -3.523_387_7e-06,
-            -4.391_506_54e-06,
-            0.000_218_580_87,
-            -0.001_253_725_03,
-            -0.004_177_681_64,
-            0.246_640_727,
-            1.501_409_41,
-        ] {
-            p = c + p * w;
-        }
-        p
+/// The Mitchell–Netravali cubic (1988, eq. 8) at `|x|`.
+fn mitchell(x: f32, b: f32, c: f32) -> f32 {
+    let x = x.abs();
+    let (x2, x3) = (x * x, x * x * x);
+    let v = if x < 1.0 {
+        (12.0 - 9.0 * b - 6.0 * c) * x3 + (-18.0 + 12.0 * b + 6.0 * c) * x2 + (6.0 - 2.0 * b)
+    } else if x < 2.0 {
+        (-b - 6.0 * c) * x3
+            + (6.0 * b + 30.0 * c) * x2
+            + (-12.0 * b - 48.0 * c) * x
+            + (8.0 * b + 24.0 * c)
     } else {
-        w = w.sqrt() - 3.0;
-        let mut p = -0.000_200_214_257;
-        for c in [
-            0.000_100_950_558,
-            0.001_349_343_22,
-            -0.003_673_428_44,
-            0.005_739_507_73,
-            -0.007_622_461_3,
-            0.009_438_870_47,
-            1.001_674_06,
-            2.832_976_82,
-        ] {
-            p = c + p * w;
-        }
-        p
+        0.0
     };
-    let mut x = p * a;
-    for _ in 0..2 {
-        let deriv = 2.0 / PI.sqrt() * (-x * x).exp();
-        if deriv > 0.0 {
-            x -= (erf(x) - a) / deriv;
-        }
-    }
-    x
+    v / 6.0
 }
 
 impl Filter {
@@ -134,6 +117,13 @@ impl Filter {
         stddev: 0.5,
         radius: 2.0,
     };
+    /// Mitsuba 3's `mitchell`: B = C = ⅓.
+    pub const MITCHELL: Filter = Filter::Mitchell {
+        b: 1.0 / 3.0,
+        c: 1.0 / 3.0,
+    };
+    /// Mitsuba 3's `lanczos`: 3 lobes.
+    pub const LANCZOS: Filter = Filter::Lanczos { lobes: 3 };
 
     /// A Gaussian with Mitsuba 3's truncation radius 4·`stddev`.
     pub fn gaussian(stddev: f32) -> Filter {
@@ -149,81 +139,129 @@ impl Filter {
             Filter::Box { radius } | Filter::Tent { radius } | Filter::Gaussian { radius, .. } => {
                 radius
             }
+            Filter::Mitchell { .. } | Filter::CatmullRom => 2.0,
+            Filter::Lanczos { lobes } => lobes as f32,
         }
     }
 
-    /// Checks the parameters: radius finite and > 0 (and ≤ 64 pixels), stddev finite and > 0.
+    /// Whether the driver adds each sample to its own pixel only: the box of radius ½ (Mitsuba 3's
+    /// `is_box_filter`).
+    pub fn is_pixel_box(&self) -> bool {
+        matches!(*self, Filter::Box { radius } if radius == 0.5)
+    }
+
+    /// How many pixels beyond a window a splat from inside it can reach: `⌊radius + ½⌋` (0 for the
+    /// pixel box). Tiles and crops keep this margin.
+    pub fn margin(&self) -> u32 {
+        if self.is_pixel_box() {
+            0
+        } else {
+            (self.radius() + 0.5).floor() as u32
+        }
+    }
+
+    /// Checks the parameters: radius finite and in (0, 16] pixels, stddev finite and > 0, B and C
+    /// finite, at least one lobe.
     pub fn validate(&self) -> Result<(), RenderError> {
         let r = self.radius();
-        if !(r.is_finite() && r > 0.0 && r <= 64.0) {
+        if !(r.is_finite() && r > 0.0 && r <= MAX_FILTER_RADIUS) {
             return Err(RenderError::invalid(
                 "filter radius",
                 r,
-                "a finite number in (0, 64] pixels",
+                format!("a finite number in (0, {MAX_FILTER_RADIUS}] pixels"),
             ));
         }
-        if let Filter::Gaussian { stddev, .. } = *self
-            && !(stddev.is_finite() && stddev > 0.0)
-        {
-            return Err(RenderError::invalid(
-                "gaussian filter stddev",
-                stddev,
-                "a finite number > 0",
-            ));
+        match *self {
+            Filter::Gaussian { stddev, .. } if !(stddev.is_finite() && stddev > 0.0) => Err(
+                RenderError::invalid("gaussian filter stddev", stddev, "a finite number > 0"),
+            ),
+            Filter::Mitchell { b, c } if !(b.is_finite() && c.is_finite()) => {
+                Err(RenderError::invalid(
+                    "mitchell filter B, C",
+                    format!("{b}, {c}"),
+                    "finite numbers",
+                ))
+            }
+            Filter::Box { .. }
+            | Filter::Tent { .. }
+            | Filter::Gaussian { .. }
+            | Filter::Mitchell { .. }
+            | Filter::CatmullRom
+            | Filter::Lanczos { .. } => Ok(()),
         }
-        Ok(())
     }
 
-    /// A film offset (in pixels, relative to the pixel centre) drawn with density [`Self::pdf`] from
-    /// `u ∈ [0,1)²`: box uniformly, tent by inverting its quadratic CDF, Gaussian by the inverse CDF of
-    /// the truncated normal. Always within `[-radius, radius]²`.
-    pub fn sample(&self, u: Vec2) -> Vec2 {
-        Vec2::new(self.sample_1d(u.x), self.sample_1d(u.y))
-    }
-
-    fn sample_1d(&self, u: f32) -> f32 {
-        let u = f64::from(u);
-        let x = match *self {
-            Filter::Box { radius } => f64::from(radius) * (2.0 * u - 1.0),
-            Filter::Tent { radius } => {
-                // CDF on [-r, 0]: (1 + x/r)²/2.
-                let r = f64::from(radius);
-                if u < 0.5 {
-                    r * ((2.0 * u).sqrt() - 1.0)
-                } else {
-                    r * (1.0 - (2.0 - 2.0 * u).sqrt())
-                }
-            }
-            Filter::Gaussian { stddev, radius } => {
-                let s = SQRT_2 * f64::from(stddev);
-                let e = erf(f64::from(radius) / s);
-                s * erf_inv(e * (2.0 * u - 1.0))
-            }
-        };
-        let r = self.radius();
-        (x as f32).clamp(-r, r)
-    }
-
-    /// The normalised 1D profile (integrates to 1 over `[-radius, radius]`).
-    pub fn pdf_1d(&self, x: f32) -> f32 {
+    /// The 1D profile `f(x)` (not normalised; Mitsuba 3's `eval`). Zero outside `(-radius, radius)`
+    /// except for the box, which includes its end points.
+    pub fn eval(&self, x: f32) -> f32 {
         let r = self.radius();
         if x.is_nan() || x.abs() > r {
             return 0.0;
         }
         match *self {
-            Filter::Box { radius } => 0.5 / radius,
-            Filter::Tent { radius } => (radius - x.abs()) / (radius * radius),
+            Filter::Box { .. } => 1.0,
+            Filter::Tent { radius } => (1.0 - (x / radius).abs()).max(0.0),
             Filter::Gaussian { stddev, radius } => {
-                let (x, sd, r) = (f64::from(x), f64::from(stddev), f64::from(radius));
-                let norm = sd * (2.0 * PI).sqrt() * erf(r / (SQRT_2 * sd));
-                ((-x * x / (2.0 * sd * sd)).exp() / norm) as f32
+                let alpha = -1.0 / (2.0 * stddev * stddev);
+                ((alpha * x * x).exp() - (alpha * radius * radius).exp()).max(0.0)
+            }
+            Filter::Mitchell { b, c } => mitchell(x, b, c),
+            Filter::CatmullRom => mitchell(x, 0.0, 0.5),
+            Filter::Lanczos { lobes } => {
+                let x = x.abs();
+                if x < f32::EPSILON {
+                    return 1.0;
+                }
+                let x1 = PI * x;
+                let x2 = x1 / lobes as f32;
+                x1.sin() * x2.sin() / (x1 * x2)
             }
         }
     }
 
-    /// The normalised 2D density of [`Self::sample`]'s offsets: `pdf_1d(x)·pdf_1d(y)`.
-    pub fn pdf(&self, offset: Vec2) -> f32 {
-        self.pdf_1d(offset.x) * self.pdf_1d(offset.y)
+    /// The tabulated profile the film splats with.
+    pub fn table(&self) -> FilterTable {
+        let r = self.radius();
+        let mut values = [0.0; FILTER_RESOLUTION + 1];
+        for (i, v) in values.iter_mut().take(FILTER_RESOLUTION).enumerate() {
+            *v = self.eval(r * i as f32 / FILTER_RESOLUTION as f32);
+        }
+        FilterTable {
+            filter: *self,
+            radius: r,
+            scale: FILTER_RESOLUTION as f32 / r,
+            values,
+        }
+    }
+}
+
+/// A filter's 1D profile tabulated at [`FILTER_RESOLUTION`] points (Mitsuba 3's
+/// `eval_discretized`): what [`crate::film::Film::splat`] weighs with. Build it once with
+/// [`Filter::table`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilterTable {
+    filter: Filter,
+    radius: f32,
+    scale: f32,
+    values: [f32; FILTER_RESOLUTION + 1],
+}
+
+impl FilterTable {
+    /// The filter it tabulates.
+    pub fn filter(&self) -> Filter {
+        self.filter
+    }
+
+    /// The filter radius in pixels.
+    pub fn radius(&self) -> f32 {
+        self.radius
+    }
+
+    /// The tabulated weight at offset `x`: `values[min(⌊|x|·31/r⌋, 31)]`, the last entry 0.
+    #[inline]
+    pub fn weight(&self, x: f32) -> f32 {
+        let i = ((x.abs() * self.scale) as usize).min(FILTER_RESOLUTION);
+        self.values[i]
     }
 }
 
@@ -232,21 +270,22 @@ mod tests {
     use super::*;
 
     #[test]
-    fn erf_and_inverse_agree() {
-        assert!((erf(0.5) - 0.520_499_877_813_046_5).abs() < 2e-7);
-        assert!((erf(-1.5) + 0.966_105_146_475_310_7).abs() < 2e-7);
-        for i in 1..200 {
-            let a = -0.9999 + 1.9998 * f64::from(i) / 200.0;
-            assert!((erf(erf_inv(a)) - a).abs() < 1e-9, "{a}");
-        }
-    }
-
-    #[test]
     fn validation() {
         assert!(Filter::BOX.validate().is_ok());
         assert!(Filter::GAUSSIAN.validate().is_ok());
+        assert!(Filter::MITCHELL.validate().is_ok());
         assert!(Filter::Box { radius: 0.0 }.validate().is_err());
         assert!(Filter::Tent { radius: f32::NAN }.validate().is_err());
+        assert!(Filter::Lanczos { lobes: 0 }.validate().is_err());
+        assert!(Filter::Lanczos { lobes: 17 }.validate().is_err());
+        assert!(
+            Filter::Mitchell {
+                b: f32::INFINITY,
+                c: 0.0
+            }
+            .validate()
+            .is_err()
+        );
         assert!(
             Filter::Gaussian {
                 stddev: -1.0,
@@ -257,15 +296,47 @@ mod tests {
         );
         assert_eq!(Filter::default(), Filter::Box { radius: 0.5 });
         assert_eq!(Filter::gaussian(0.5), Filter::GAUSSIAN);
+        assert!(Filter::BOX.is_pixel_box() && !Filter::Box { radius: 1.0 }.is_pixel_box());
+        assert_eq!(Filter::BOX.margin(), 0);
+        assert_eq!(Filter::GAUSSIAN.margin(), 2);
+        assert_eq!(Filter::TENT.margin(), 1);
+        assert_eq!(Filter::Tent { radius: 1.5 }.margin(), 2);
     }
 
     #[test]
-    fn sample_endpoints() {
-        for f in [Filter::BOX, Filter::TENT, Filter::GAUSSIAN] {
-            let r = f.radius();
-            assert!(f.sample(Vec2::ZERO).x >= -r);
-            assert!(f.sample(Vec2::splat(crate::sampling::ONE_MINUS_EPSILON)).x <= r);
-            assert!(f.sample(Vec2::splat(0.5)).length() < 1e-6);
-        }
+    fn profiles_match_closed_forms() {
+        // Mitchell–Netravali: f(0) = (6 − 2B)/6; at x = 1 the inner branch gives
+        // (12 − 9B − 6C − 18 + 12B + 6C + 6 − 2B)/6 = B/6, and the outer branch joins it there.
+        let m = Filter::MITCHELL;
+        assert!((m.eval(0.0) - (6.0 - 2.0 / 3.0) / 6.0).abs() < 1e-6);
+        let below = mitchell(1.0 - 1e-4, 1.0 / 3.0, 1.0 / 3.0);
+        let above = mitchell(1.0 + 1e-4, 1.0 / 3.0, 1.0 / 3.0);
+        assert!((below - above).abs() < 1e-3 && (below - 1.0 / 18.0).abs() < 1e-3);
+        assert_eq!(m.eval(2.0), 0.0);
+        // Catmull–Rom interpolates: 1 at 0, 0 at ±1 and ±2, negative in between 1 and 2.
+        let c = Filter::CatmullRom;
+        assert!((c.eval(0.0) - 1.0).abs() < 1e-6);
+        assert!(c.eval(1.0).abs() < 1e-6 && c.eval(1.5) < 0.0);
+        // Lanczos: 1 at 0, zeros at the integers, negative on (1, 2).
+        let l = Filter::LANCZOS;
+        assert_eq!(l.eval(0.0), 1.0);
+        assert!(l.eval(1.0).abs() < 1e-6 && l.eval(2.0).abs() < 1e-6 && l.eval(1.5) < 0.0);
+        assert_eq!(l.eval(3.5), 0.0);
+        // Gaussian reaches 0 at the radius; tent is linear.
+        assert!(Filter::GAUSSIAN.eval(2.0).abs() < 1e-7);
+        assert!((Filter::TENT.eval(0.25) - 0.75).abs() < 1e-7);
+    }
+
+    #[test]
+    fn table_steps_like_mitsuba() {
+        let f = Filter::TENT;
+        let t = f.table();
+        assert_eq!(t.weight(0.0), 1.0);
+        // Bin i covers [i/31, (i+1)/31) and holds f(i/31).
+        let x = 10.5 / 31.0;
+        assert!((t.weight(x) - f.eval(10.0 / 31.0)).abs() < 1e-7);
+        assert!((t.weight(-x) - t.weight(x)).abs() == 0.0);
+        assert_eq!(t.weight(1.0), 0.0);
+        assert_eq!(t.weight(100.0), 0.0);
     }
 }

@@ -5,16 +5,26 @@
 //! [`render_with`] visits every pixel `(x, y)` of the crop and every sample index `s` of the sample range:
 //!
 //! 1. `sampler = Sampler::new(seed, x, y, s)`;
-//! 2. film point `(x + ½, y + ½) + filter.sample(sampler.next_2d())` (filter importance sampling,
-//!    see [`crate::film::filter`]);
+//! 2. film point `p = (x, y) + sampler.next_2d()`, uniform in the pixel (with the pixel box filter,
+//!    `(x + ½, y + ½) + (u − ½)`);
 //! 3. lens point `sampler.next_2d()`; camera ray (counted as one ray);
 //! 4. `radiance(&ray, t_max, &mut sampler, &mut rays)`; the integrator adds the rays it traces;
-//! 5. a result with a NaN, infinite or negative component is **dropped**: zero is added, the sample
-//!    still counts in the pixel's `N`, and in [`RenderStats::nonfinite`].
+//! 5. a result with a NaN, infinite or negative component is **dropped**: zero is added (with its
+//!    filter weights), the sample still counts in the pixel's `N`, and in [`RenderStats::nonfinite`];
+//! 6. the result is added to pixel `(x, y)` with weight 1 (pixel box filter) or **splatted** at `p`
+//!    onto every pixel within the filter radius ([`Film::splat`], Mitsuba 3's `ImageBlock::put`, see
+//!    [`crate::film::filter`]).
 //!
 //! The crop is cut into 16×16 tiles rendered in parallel by rayon (the global pool, or a local pool of
-//! `threads` workers). Because every sample has its own generator and the film sums in fixed point, the
-//! image bits are the same for any thread count, tile order, crop split or sample-range split.
+//! `threads` workers). Each tile's film covers the tile and the filter's margin ([`Filter::margin`],
+//! clipped to the image), so the splats that cross tile edges are kept; the tile films are added into
+//! the crop's film (whose data window is the crop and its margin). Because every sample has its own
+//! generator and the film sums in fixed point, the image bits are the same for any thread count, tile
+//! order, crop split or sample-range split (the films of a crop split merge, margins added, to the
+//! film of the whole).
+//!
+//! The film's sums are exact up to 2²³ contributions per pixel: with a splatting filter the driver
+//! refuses `spp` above [`crate::film::max_exact_spp`] (e.g. 335 544 for the default Gaussian).
 //!
 //! The sample range is a slice of the full estimator `0..spp`: `samples: Some(a..b)` requires
 //! `a < b ≤ spp`, and sample `s` is identical whether rendered alone or within `0..spp`, so films of
@@ -36,7 +46,7 @@ use rayon::prelude::*;
 use crate::camera::{Camera, MAX_RESOLUTION};
 use crate::core::Ray;
 use crate::core::clock::Stopwatch;
-use crate::film::{Film, Filter, check_crop};
+use crate::film::{Film, Filter, SplatMode, check_crop, max_exact_spp};
 use crate::integrator::{Integrator, IntegratorKind};
 use crate::sampling::Sampler;
 use crate::scene::Scene;
@@ -154,6 +164,19 @@ fn validate(
         return Err(RenderError::invalid("threads", 0, "at least 1"));
     }
     settings.filter.validate()?;
+    let max_spp = max_exact_spp(&settings.filter);
+    if settings.spp > max_spp {
+        return Err(RenderError::invalid(
+            "samples per pixel",
+            settings.spp,
+            format!(
+                "at most {max_spp} with this filter ({:?}), whose splats from (2·{m} + 1)² pixels \
+                 reach each pixel; the exact fixed-point film holds 2²³ contributions per pixel",
+                settings.filter,
+                m = settings.filter.margin()
+            ),
+        ));
+    }
     Ok((crop, samples))
 }
 
@@ -191,34 +214,45 @@ where
     let bar = Progress::new(total, settings.progress);
 
     let filter = settings.filter;
+    let table = filter.table();
+    let margin = filter.margin();
+    let pixel_box = filter.is_pixel_box();
     let seed = settings.seed;
     let render_tile = |tile: &[u32; 4]| -> Result<(Film, u64, u64), RenderError> {
-        let mut film = Film::new(w, h, *tile)?;
+        let mut film = Film::with_margin(w, h, *tile, margin)?;
         let (mut rays, mut nonfinite) = (0u64, 0u64);
-        let mut i = 0;
         for y in tile[1]..tile[3] {
             for x in tile[0]..tile[2] {
-                let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                let i = film.index(x, y).unwrap_or(0);
+                let corner = Vec2::new(x as f32, y as f32);
+                let centre = corner + 0.5;
                 for s in samples.clone() {
                     let mut sampler = Sampler::new(seed, x, y, s);
-                    let film_point = centre + filter.sample(sampler.next_2d());
+                    let u = sampler.next_2d();
+                    // The pixel box keeps the film point of the earlier filter-sampling driver
+                    // (the same bits); the splatting filters take Mitsuba 3's `pos + u`.
+                    let film_point = if pixel_box {
+                        centre + (u - 0.5)
+                    } else {
+                        corner + u
+                    };
                     let lens = sampler.next_2d();
                     let (ray, t_max) = camera.generate_ray(film_point, lens);
                     rays += 1;
                     let c = radiance(&ray, t_max, &mut sampler, &mut rays);
-                    let q = if c.is_finite() && c.min_element() >= 0.0 {
-                        [
-                            Film::quantize(c.x),
-                            Film::quantize(c.y),
-                            Film::quantize(c.z),
-                        ]
+                    let c = if c.is_finite() && c.min_element() >= 0.0 {
+                        c
                     } else {
                         nonfinite += 1;
-                        [0; 3]
+                        Color::ZERO
                     };
-                    film.add_at(i, q);
+                    if pixel_box {
+                        film.add_at(i, Film::quantize_color(c));
+                    } else {
+                        film.splat(film_point, c, &table, SplatMode::Weighted);
+                        film.count_sample(x, y);
+                    }
                 }
-                i += 1;
             }
             bar.inc(u64::from(tile[2] - tile[0]) * per_pixel);
         }
@@ -251,7 +285,7 @@ where
     bar.finish();
     let results = results?;
 
-    let mut film = Film::new(w, h, crop)?;
+    let mut film = Film::with_margin(w, h, crop, margin)?;
     let mut stats = RenderStats {
         samples: total,
         ..RenderStats::default()
