@@ -1,7 +1,7 @@
-//! The perspective pinhole and thin-lens camera, with Mitsuba 3's conventions.
+//! The perspective pinhole, thin-lens and orthographic cameras, with Mitsuba 3's conventions.
 //!
-//! Conventions (identical to Mitsuba 3's `perspective` and `thinlens` sensors, so a scene imported from
-//! Mitsuba XML gives the same image):
+//! Conventions (identical to Mitsuba 3's `perspective`, `thinlens` and `orthographic` sensors, so a
+//! scene imported from Mitsuba XML gives the same image):
 //!
 //! - **Camera space** looks along +z with +y up and +x to the *left* of the image.
 //!   [`Camera::look_at`] builds `to_world` with columns `(left, up', dir, origin)` where
@@ -20,7 +20,14 @@
 //!   ray passes through the point where the pinhole ray of the same film point meets the focus plane
 //!   `z = focus_distance`.
 //! - `to_world` must be a rigid motion (orthonormal columns; a mirror flip is allowed): Mitsuba rejects
-//!   scale factors in a camera transform too.
+//!   scale factors in a perspective camera's transform too.
+//! - **Orthographic** ([`Camera::orthographic`], Mitsuba 3.9's `orthographic`): the film point
+//!   `(px, py)` maps to the camera-space point `(1 − 2px/w, (1 − 2py/h)/aspect, near)` on the near
+//!   plane, so the image spans `[−1, 1] × [−1/aspect, 1/aspect]` of camera space; `to_world` may scale
+//!   (and must be invertible): its scale gives the extent in the world (`<scale x="10" y="10"/>` makes
+//!   the image 20 units wide), and its z scale moves the near plane too. Every ray has the direction
+//!   `normalize(to_world · (0, 0, 1))`, starts at `to_world · near point` and has `t_max = far − near`
+//!   (in world units, as Mitsuba's `maxt`, whatever the z scale).
 //!
 //! ```xml
 //! <sensor type="perspective">
@@ -72,10 +79,12 @@ impl FovAxis {
     }
 }
 
-/// A perspective camera, optionally with a thin lens. See the module documentation for conventions.
+/// A perspective camera (optionally with a thin lens) or an orthographic one. See the module
+/// documentation for conventions.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Camera {
     to_world: Affine3A,
+    orthographic: bool,
     width: u32,
     height: u32,
     /// `tan(x_fov / 2)`.
@@ -142,6 +151,7 @@ impl Camera {
         }
         Ok(Camera {
             to_world,
+            orthographic: false,
             width,
             height,
             tan_half_x: tan_half_x as f32,
@@ -154,13 +164,71 @@ impl Camera {
         })
     }
 
+    /// An orthographic camera (Mitsuba 3.9's `orthographic`) with a `width × height` film: the image
+    /// is the camera-space rectangle `[−1, 1] × [−1/aspect, 1/aspect]` on the near plane, mapped by
+    /// `to_world`, whose scale sets the extent (see the module documentation). Clip planes as
+    /// [`Camera::with_clip`] sets them (default 0.01, 10⁴).
+    ///
+    /// Errors: a side outside `1..=2¹⁵`, or a `to_world` that is not finite and invertible.
+    pub fn orthographic(
+        to_world: Affine3A,
+        width: u32,
+        height: u32,
+    ) -> Result<Camera, RenderError> {
+        for (what, side) in [("image width", width), ("image height", height)] {
+            if !(1..=MAX_RESOLUTION).contains(&side) {
+                return Err(RenderError::invalid(
+                    what,
+                    side,
+                    format!("1 ..= {MAX_RESOLUTION} pixels"),
+                ));
+            }
+        }
+        let det = to_world.matrix3.determinant();
+        let dir = to_world.transform_vector3(Vec3::Z);
+        if !(to_world.is_finite() && det.is_normal() && dir.length_squared().is_normal()) {
+            return Err(RenderError::invalid(
+                "orthographic camera to_world",
+                format!("{to_world:?}"),
+                "a finite, invertible transform",
+            ));
+        }
+        let aspect = width as f32 / height as f32;
+        Ok(Camera {
+            to_world,
+            orthographic: true,
+            width,
+            height,
+            tan_half_x: 1.0,
+            tan_half_y: 1.0 / aspect,
+            x_fov_deg: 0.0,
+            aperture_radius: 0.0,
+            focus_distance: 1.0,
+            near: 1e-2,
+            far: 1e4,
+        })
+    }
+
+    /// Whether this is an orthographic camera.
+    pub fn is_orthographic(&self) -> bool {
+        self.orthographic
+    }
+
     /// Turns the camera into a thin-lens camera: a lens disk of `aperture_radius` (≥ 0, 0 = pinhole)
-    /// focused on the plane at `focus_distance` (> 0) along the view direction.
+    /// focused on the plane at `focus_distance` (> 0) along the view direction. Errors on an
+    /// orthographic camera with a non-zero radius (Mitsuba has no orthographic lens either).
     pub fn with_thin_lens(
         mut self,
         aperture_radius: f32,
         focus_distance: f32,
     ) -> Result<Camera, RenderError> {
+        if self.orthographic && aperture_radius != 0.0 {
+            return Err(RenderError::invalid(
+                "aperture_radius",
+                aperture_radius,
+                "0 on an orthographic camera (it has no lens)",
+            ));
+        }
         if !(aperture_radius.is_finite() && aperture_radius >= 0.0) {
             return Err(RenderError::invalid(
                 "aperture_radius",
@@ -226,6 +294,16 @@ impl Camera {
     pub fn generate_ray(&self, film: Vec2, lens: Vec2) -> (Ray, f32) {
         let sx = film.x / self.width as f32;
         let sy = film.y / self.height as f32;
+        if self.orthographic {
+            let near = Vec3::new(
+                (1.0 - 2.0 * sx) * self.tan_half_x,
+                (1.0 - 2.0 * sy) * self.tan_half_y,
+                self.near,
+            );
+            let o = self.to_world.transform_point3(near);
+            let d = self.to_world.transform_vector3(Vec3::Z).normalize();
+            return (Ray::new(o, d), self.far - self.near);
+        }
         // Direction through the film point, on the z = 1 plane.
         let p = Vec3::new(
             (1.0 - 2.0 * sx) * self.tan_half_x,
@@ -263,7 +341,8 @@ impl Camera {
         self.height
     }
 
-    /// The horizontal field of view in degrees (after [`FovAxis`] conversion).
+    /// The horizontal field of view in degrees (after [`FovAxis`] conversion); 0 for an orthographic
+    /// camera.
     pub fn x_fov_deg(&self) -> f32 {
         self.x_fov_deg
     }

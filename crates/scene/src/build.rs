@@ -472,7 +472,7 @@ impl<'a> Builder<'a> {
         }
         let offsets: &[&str] = match ty {
             "perspective" => &["principal_point_offset_x", "principal_point_offset_y"],
-            "thinlens" => &[],
+            "thinlens" | "orthographic" => &[],
             other => return Err(internal(e, other)),
         };
         for &k in offsets {
@@ -494,7 +494,7 @@ impl<'a> Builder<'a> {
                 let f = p.float_checked("focus_distance", far, |v| v > 0.0, "a distance > 0")?;
                 (Some((a, p.loc_of("aperture_radius"))), Some(f))
             }
-            "perspective" => (None, None),
+            "perspective" | "orthographic" => (None, None),
             other => return Err(internal(e, other)),
         };
         // Film and sampler.
@@ -516,7 +516,14 @@ impl<'a> Builder<'a> {
             self.sampler(s.elem)?;
         }
         p.finish(&mut self.warnings)?;
-        let mut cam = Camera::perspective(to_world, fov, axis, width, height)
+        // The orthographic sensor has no fov (Mitsuba rejects one: the params table has none) and
+        // takes its extent from to_world's scale.
+        let cam = if ty == "orthographic" {
+            Camera::orthographic(to_world, width, height)
+        } else {
+            Camera::perspective(to_world, fov, axis, width, height)
+        };
+        let mut cam = cam
             .map_err(render_err(&e.loc))?
             .with_clip(near, far)
             .map_err(render_err(&e.loc))?;
@@ -589,6 +596,14 @@ impl<'a> Builder<'a> {
                 |s| s > 0.0 && s <= 4.0,
                 "a standard deviation in (0, 4] pixels",
             )?),
+            "mitchell" => Filter::Mitchell {
+                b: p.float_checked("B", 1.0 / 3.0, f32::is_finite, "a finite number")?,
+                c: p.float_checked("C", 1.0 / 3.0, f32::is_finite, "a finite number")?,
+            },
+            "catmullrom" => Filter::CatmullRom,
+            "lanczos" => Filter::Lanczos {
+                lobes: p.int("lobes", 3, 1..=16)? as u32,
+            },
             other => return Err(internal(e, other)),
         };
         f.validate().map_err(render_err(&e.loc))?;

@@ -528,7 +528,22 @@ pub static PLUGINS: &[Plugin] = &[
             SRF,
         ],
     ),
-    later(Sensor, "orthographic", RENDERER),
+    yes(
+        Sensor,
+        "orthographic",
+        &[
+            r("to_world"),
+            r("near_clip"),
+            r("far_clip"),
+            quiet(
+                "focus_distance",
+                "an orthographic camera has no lens (Mitsuba reads it on every projective sensor)",
+            ),
+            SHUTTER_OPEN,
+            SHUTTER_CLOSE,
+            SRF,
+        ],
+    ),
     later(Sensor, "radiancemeter", RENDERER),
     later(Sensor, "irradiancemeter", RENDERER),
     later(Sensor, "distant", RENDERER),
@@ -564,9 +579,9 @@ pub static PLUGINS: &[Plugin] = &[
     yes(RFilter, "box", &[]),
     yes(RFilter, "tent", &[r("radius")]),
     yes(RFilter, "gaussian", &[r("stddev")]),
-    later(RFilter, "mitchell", RENDERER),
-    later(RFilter, "catmullrom", RENDERER),
-    later(RFilter, "lanczos", RENDERER),
+    yes(RFilter, "mitchell", &[r("B"), r("C")]),
+    yes(RFilter, "catmullrom", &[]),
+    yes(RFilter, "lanczos", &[r("lobes")]),
     // ----- samplers
     partly(
         Sampler,

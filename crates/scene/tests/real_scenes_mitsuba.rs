@@ -11,38 +11,26 @@
 //!
 //! A scene may be marked with a known renderer gap (a change issue 9 still needs in `crates/render`):
 //! its figures are printed and only a looser mean bound (3%) is asserted, until the renderer change
-//! lands and the mark is removed. `thindielectric_water_matpreview` is one: mean −0.51%, RMSE ratio
-//! 1.66 at 64 spp, but mean +0.07% (worst channel) at 1024 spp, so no bias is left (the thin
-//! dielectric uses the shading normal and the envmap is Mitsuba's bilinear lookup); what differs is
-//! the noise. Measured cause: the scene's film uses Mitsuba's default `gaussian` filter, and Mitsuba
-//! *splats* every sample onto all pixels within the filter radius (2 px), weighting by the filter and
-//! dividing by the summed weights, so each pixel averages samples from about π pixels' worth of
-//! area; snell importance-samples the filter (pbrt-v4), one pixel per sample, an unbiased estimate of
-//! the same filtered image with about π× the variance (√π ≈ 1.77× the RMSE). With `box` filters
-//! (an edited copy, for the diagnosis only: the window rendered by Mitsuba at 1024 spp seed 0 and
-//! 64 spp seed 1, and by snell at 64 spp), snell's RMSE ratio is 0.94. The fix is a splatting film
-//! for non-box filters (weights summed in fixed point, tiles and crops with a margin of the filter
-//! radius), the same machinery `ptracer` needs.
+//! lands and the mark is removed.
 //!
-//! The microfacet real scenes load unedited and are marked too (64 spp, seed 0; figures of
-//! 2026-12-15, snell's image against Mitsuba's 1024-spp reference):
+//! History: four scenes were marked until the splatting film (64 spp, seed 0, against Mitsuba's
+//! 1024-spp reference; the worst channel's mean error, the RMSE ratio):
 //!
-//! - `roughdielectric_matpreview` (crop as above): with the nearest-texel envmap, means −0.44%,
-//!   −0.23%, −0.08% and RMSE ratio 1.79; with Mitsuba's bilinear envmap (merged since), means within
-//!   0.22% and RMSE ratio 1.75. `roughconductor_aniso_aluminium`: means within 0.13%, RMSE ratio 1.27
-//!   (1.34 before the envmap). Both use thindielectric_water_matpreview's film and gaussian filter and
-//!   show its RMSE excess, whose cause there was measured (above): suspected to be the same, not
-//!   separately verified.
-//!   The anisotropy's orientation is not the cause: with `alpha_u` and `alpha_v` swapped (an edited
-//!   copy) snell's RMSE against the reference rises from 0.079 to 0.513 and the means by 3–5%.
-//! - `veach_mis_roughconductor`: mean −2.1% (Mitsuba's own 64-spp render is within 0.3–0.9% of its
-//!   reference), RMSE ratio 1.10. The 46 pixels brighter than 20 in the reference (the sphere
-//!   emitters seen directly) contribute 0.2752 to Mitsuba's mean and 0.2612 to snell's (−5.1%); the
-//!   other 9170 pixels, the four roughconductor plates included, agree within +0.24%. With the
-//!   scene's `tent` rfilter replaced by `box` (an edited copy, for the diagnosis only; 512 spp in
-//!   both renderers) the means agree within −0.05%, −0.21%, −0.27% and the emitter pixels within
-//!   0.5%: the gap is in how the tent filter reconstructs the tiny, very bright emitters (snell's
-//!   filter importance sampling against Mitsuba's splatting), not in the rough conductor.
+//! | scene | filter | before (filter importance sampling) | after (splatting, as Mitsuba) |
+//! |---|---|---|---|
+//! | `thindielectric_water_matpreview` | gaussian | −0.51%, 1.66 | −0.37%, 0.95 |
+//! | `roughdielectric_matpreview` | gaussian | within 0.22%, 1.75 | −0.12%, 1.03 |
+//! | `roughconductor_aniso_aluminium` | gaussian | within 0.13%, 1.27 | −0.22%, 0.77 |
+//! | `veach_mis_roughconductor` | tent | −2.1%, 1.10 | +0.48%, 0.28 |
+//!
+//! The cause, measured on `thindielectric_water_matpreview` (RMSE ratio 0.94 with `box` filters in
+//! an edited copy) and on `veach_mis_roughconductor` (means within 0.27% with `box`): Mitsuba
+//! *splats* every sample onto all pixels within the filter radius, weighting by the filter and
+//! dividing by the summed weights, so each pixel averages samples from about π pixels' worth of area
+//! under the default Gaussian; snell importance-sampled the filter (pbrt-v4), one pixel per sample,
+//! an unbiased estimate of the same filtered image with about π× the variance, and with the tent the
+//! tiny, very bright emitters of `veach_mis_roughconductor` (46 pixels) came out 5% darker than
+//! Mitsuba's splatted reconstruction. snell's film now splats as Mitsuba does (`crates/render/src/film`).
 
 mod common;
 
@@ -52,18 +40,14 @@ use snell_render::render::RenderJob;
 use std::path::PathBuf;
 
 const SPP: u32 = 64;
-/// Scene name, crop window `[x0, y0, x1, y1)` of its film (None: the whole film; keep in sync with
-/// `scripts/reference/render_real_scenes.py`), and the known renderer gap, if any.
-/// A compared scene: name, crop window, known renderer gap.
+/// A compared scene: name, crop window `[x0, y0, x1, y1)` of its film (None: the whole film; keep in
+/// sync with `scripts/reference/render_real_scenes.py`), and the known renderer gap, if any.
 type Compared = (&'static str, Option<[u32; 4]>, Option<&'static str>);
 const SCENES: &[Compared] = &[
     (
         "thindielectric_water_matpreview",
         Some([360, 270, 600, 450]),
-        Some(
-            "Mitsuba splats each sample over the gaussian filter's footprint (lower noise per \
-             pixel); snell importance-samples the filter, one pixel per sample",
-        ),
+        None,
     ),
     ("directional_floating_sphere", None, None),
     ("mask_leaf", Some([360, 200, 600, 380]), None),
@@ -71,29 +55,14 @@ const SCENES: &[Compared] = &[
     (
         "roughdielectric_matpreview",
         Some([360, 270, 600, 450]),
-        Some(
-            "RMSE ratio 1.75 with the means within 0.22% (since the bilinear envmap): the same \
-             matpreview film and gaussian filter as thindielectric_water_matpreview, whose excess \
-             was measured to be Mitsuba's filter splatting (suspected here, not separately verified)",
-        ),
+        None,
     ),
     (
         "roughconductor_aniso_aluminium",
         Some([360, 270, 600, 450]),
-        Some(
-            "RMSE ratio 1.27 with the means within 0.13% (since the bilinear envmap): the \
-             matpreview gaussian filter's splatting, as above (suspected, not separately verified)",
-        ),
-    ),
-    (
-        "veach_mis_roughconductor",
         None,
-        Some(
-            "mean -2.1%, all of it in the 46 pixels that see the small sphere emitters directly \
-             (snell 5.1% below Mitsuba there), and gone with a box rfilter: the tent filter's \
-             reconstruction of tiny bright emitters; the rough plates agree within +0.24%",
-        ),
     ),
+    ("veach_mis_roughconductor", None, None),
 ];
 
 fn read(path: &std::path::Path) -> Image {
