@@ -411,55 +411,61 @@ impl<'a> Builder<'a> {
         let ty = spec.name;
         let p = self.params(e, spec)?;
         let to_world = p.transform("to_world")?;
-        let aspect_axis = {
-            let (s, loc) = p.string("fov_axis", "x")?;
-            FovAxis::from_name(&s).map_err(|_| SceneError::Unknown {
-                location: loc,
-                what: "fov_axis".into(),
-                suggestions: suggest(&s, ["x", "y", "diagonal", "smaller", "larger"]),
-                found: s.clone(),
-                accepted: ["x", "y", "diagonal", "smaller", "larger"]
-                    .map(str::to_string)
-                    .to_vec(),
-            })?
-        };
-        let (fov, axis) = match (p.float_opt("fov")?, p.string_opt("focal_length")?) {
-            (Some(_), Some((_, loc))) => {
-                return Err(SceneError::Structure {
+        // The orthographic sensor has no field of view (its table has no fov, fov_axis, focal_length).
+        let (fov, axis) = if ty == "orthographic" {
+            (90.0, FovAxis::X)
+        } else {
+            let aspect_axis = {
+                let (s, loc) = p.string("fov_axis", "x")?;
+                FovAxis::from_name(&s).map_err(|_| SceneError::Unknown {
                     location: loc,
-                    message: "give either 'fov' or 'focal_length', not both".into(),
+                    what: "fov_axis".into(),
+                    suggestions: suggest(&s, ["x", "y", "diagonal", "smaller", "larger"]),
+                    found: s.clone(),
+                    accepted: ["x", "y", "diagonal", "smaller", "larger"]
+                        .map(str::to_string)
+                        .to_vec(),
+                })?
+            };
+            let fov_axis = match (p.float_opt("fov")?, p.string_opt("focal_length")?) {
+                (Some(_), Some((_, loc))) => {
+                    return Err(SceneError::Structure {
+                        location: loc,
+                        message: "give either 'fov' or 'focal_length', not both".into(),
+                    });
+                }
+                (Some(f), None) => (f, aspect_axis),
+                (None, f) => {
+                    let (s, loc) = f.unwrap_or(("50mm".into(), e.loc.clone()));
+                    let mm = s.trim().strip_suffix("mm").unwrap_or(s.trim());
+                    let v = crate::params::parse_f64(mm, &loc, "focal_length")?;
+                    if v <= 0.0 {
+                        return Err(bad(
+                            &loc,
+                            "focal_length",
+                            s.clone(),
+                            "a length > 0 such as 50mm",
+                        ));
+                    }
+                    // A 35 mm film's diagonal (36 × 24 mm), as Mitsuba's parse_fov.
+                    let diag = (36.0f64 * 36.0 + 24.0 * 24.0).sqrt();
+                    (
+                        (2.0 * (diag / (2.0 * v)).atan()).to_degrees() as f32,
+                        FovAxis::Diagonal,
+                    )
+                }
+            };
+            // Mitsuba reads fov_axis only along with fov (and rejects it, unreferenced, otherwise).
+            if p.has("fov_axis") && !p.has("fov") {
+                return Err(SceneError::Structure {
+                    location: p.loc_of("fov_axis"),
+                    message: "'fov_axis' without 'fov': Mitsuba only reads it with 'fov' (the \
+                              focal_length field of view is diagonal)"
+                        .into(),
                 });
             }
-            (Some(f), None) => (f, aspect_axis),
-            (None, f) => {
-                let (s, loc) = f.unwrap_or(("50mm".into(), e.loc.clone()));
-                let mm = s.trim().strip_suffix("mm").unwrap_or(s.trim());
-                let v = crate::params::parse_f64(mm, &loc, "focal_length")?;
-                if v <= 0.0 {
-                    return Err(bad(
-                        &loc,
-                        "focal_length",
-                        s.clone(),
-                        "a length > 0 such as 50mm",
-                    ));
-                }
-                // A 35 mm film's diagonal (36 × 24 mm), as Mitsuba's parse_fov.
-                let diag = (36.0f64 * 36.0 + 24.0 * 24.0).sqrt();
-                (
-                    (2.0 * (diag / (2.0 * v)).atan()).to_degrees() as f32,
-                    FovAxis::Diagonal,
-                )
-            }
+            fov_axis
         };
-        // Mitsuba reads fov_axis only along with fov (and rejects it, unreferenced, otherwise).
-        if p.has("fov_axis") && !p.has("fov") {
-            return Err(SceneError::Structure {
-                location: p.loc_of("fov_axis"),
-                message: "'fov_axis' without 'fov': Mitsuba only reads it with 'fov' (the \
-                          focal_length field of view is diagonal)"
-                    .into(),
-            });
-        }
         let near = p.float_checked("near_clip", 1e-2, |v| v > 0.0, "a distance > 0")?;
         let far = p.float_checked("far_clip", 1e4, |v| v > 0.0, "a distance > 0")?;
         if near >= far {
