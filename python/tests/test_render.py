@@ -32,7 +32,13 @@ def test_crops_and_sample_ranges_are_pieces_of_the_full_render(scene_path):
     scene = snell.load_scene(scene_path)
     full = snell.render(scene, spp=6, seed=3)
     crop = snell.render(scene, spp=6, seed=3, crop=(3, 5, 17, 11))
-    assert crop.shape == (6, 14, 3) and same_bits(crop, full[5:11, 3:17])
+    # The film has Mitsuba's default gaussian filter, which splats each sample 2 pixels around: a crop
+    # alone lacks its neighbours' splats at its edges (as in Mitsuba); its interior is the full render.
+    assert crop.shape == (6, 14, 3) and same_bits(crop[2:4, 2:12], full[7:9, 5:15])
+    assert not same_bits(crop, full[5:11, 3:17])
+    # Crops that tile the image, their margins merged, are the full render exactly.
+    tiles = [_native.render_partial(scene, spp=6, seed=3, crop=c) for c in [(0, 0, 20, 7), (0, 7, 9, 20), (9, 7, 20, 20)]]
+    assert same_bits(_native.partial_to_array(_native.merge_partials(tiles)), full)
     parts = [_native.render_partial(scene, spp=6, seed=3, samples=s) for s in [(0, 1), (1, 4), (4, 6)]]
     merged = _native.merge_partials(parts[::-1])
     assert same_bits(_native.partial_to_array(merged), full)

@@ -564,7 +564,7 @@ pub static PLUGINS: &[Plugin] = &[
             warn("component_format", "snell writes 32-bit float EXR"),
             warn(
                 "sample_border",
-                "snell's filter importance sampling needs no border",
+                "snell samples only the film's own pixels (Mitsuba's default, false), so with true the image's edge pixels lack the splats of samples beyond the edge",
             ),
             warn("compensate", "snell accumulates exactly (fixed point)"),
             warn("banner", "snell draws no banner"),

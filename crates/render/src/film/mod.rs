@@ -156,7 +156,9 @@ pub enum SplatMode {
     /// A light-tracer splat: weights normalised to sum to 1 over the footprint's pixels inside the
     /// film's data window, `w·L` added to the sums and nothing to the weights; the pixel develops to
     /// the plain sum `Σ w·L` (Mitsuba 3's `ImageBlock` with `normalize = true` and sample weight 0, as
-    /// its `ptracer` uses it). The caller scales `L` by its sample count.
+    /// its `ptracer` uses it). The caller scales `L` by its sample count. The normalisation depends on
+    /// the data window, so light-tracer films that are to merge exactly share one window (split a
+    /// light tracer by sample ranges, not by crops, as Mitsuba's cannot be split into tiles either).
     Normalized,
 }
 
@@ -361,7 +363,12 @@ impl Film {
         if v.is_nan() {
             return 0;
         }
-        (f64::from(v.clamp(-MAX_SAMPLE_VALUE, MAX_SAMPLE_VALUE)) * FIXED_POINT_SCALE).round() as i64
+        let y = f64::from(v.clamp(-MAX_SAMPLE_VALUE, MAX_SAMPLE_VALUE)) * FIXED_POINT_SCALE;
+        // `y.round()` without the libm call (x86-64's baseline has no rounding instruction): truncate,
+        // then step away from zero when the (exact, |y| < 2⁴¹) remainder is at least ½.
+        let t = y as i64;
+        let f = y - t as f64;
+        t + i64::from(f >= 0.5) - i64::from(f <= -0.5)
     }
 
     /// The quantised colour.
@@ -695,5 +702,30 @@ impl Film {
                 format!("a window inside the data window {window:?}"),
             ))
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantize_rounds_half_away_from_zero_like_f64_round() {
+        let reference = |v: f32| {
+            (f64::from(v.clamp(-MAX_SAMPLE_VALUE, MAX_SAMPLE_VALUE)) * FIXED_POINT_SCALE).round()
+                as i64
+        };
+        // Ties (odd multiples of 2⁻²¹), their neighbours, and values across the range.
+        let mut values = vec![0.0, -0.0, f32::INFINITY, f32::NEG_INFINITY, 3e7, -3e7];
+        for k in -2000i32..2000 {
+            let tie = (2 * k + 1) as f32 / (1u32 << 21) as f32;
+            values.extend([tie, tie.next_up(), tie.next_down()]);
+            values.push(k as f32 * 0.37e-3);
+            values.push((k as f32 * 12.345).exp2().min(1e9) * k.signum() as f32);
+        }
+        for v in values {
+            assert_eq!(Film::quantize(v), reference(v), "{v:e}");
+        }
+        assert_eq!(Film::quantize(f32::NAN), 0);
     }
 }
