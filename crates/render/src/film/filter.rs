@@ -9,7 +9,7 @@
 //! |---|---|---|---|
 //! | `box` | — | 0.5 | 1 |
 //! | `tent` | `radius` = 1 | `radius` | `max(0, 1 − |x|/r)` |
-//! | `gaussian` | `stddev` = 0.5 | 4·stddev | `max(0, exp(−x²/2σ²) − exp(−r²/2σ²))` |
+//! | `gaussian` | `stddev` = 0.5 | 4·stddev | `max(0, exp(−x²/2σ²) − exp(−r²/2σ²))` (Mitsuba 3.9's CUDA form; its CPU variants evaluate a polynomial fit of it, within 10⁻³) |
 //! | `mitchell` | `B` = ⅓, `C` = ⅓ | 2 | the Mitchell–Netravali cubic (1988, eq. 8), signed |
 //! | `catmullrom` | — | 2 | the Mitchell–Netravali cubic with B = 0, C = ½, signed |
 //! | `lanczos` | `lobes` = 3 | `lobes` | `sinc(x)·sinc(x/lobes)`, signed |
@@ -325,6 +325,57 @@ mod tests {
         // Gaussian reaches 0 at the radius; tent is linear.
         assert!(Filter::GAUSSIAN.eval(2.0).abs() < 1e-7);
         assert!((Filter::TENT.eval(0.25) - 0.75).abs() < 1e-7);
+    }
+
+    /// `eval` and `eval_discretized` of Mitsuba 3.9.1 (`scalar_rgb`) at x = 0, 0.3, 0.75, 1.2, 1.7,
+    /// 2.5: `mi.load_dict({'type': 'mitchell'}).eval(x)` and so on.
+    #[test]
+    fn profiles_and_tables_match_mitsuba() {
+        let xs = [0.0, 0.3, 0.75, 1.2, 1.7, 2.5];
+        #[rustfmt::skip]
+        let cases: [(Filter, [f32; 6], [f32; 6], f32); 8] = [
+            (Filter::Tent { radius: 1.5 },
+             [1.0, 0.8, 0.5, 0.2, 0.0, 0.0],
+             [1.0, 0.806_451_6, 0.516_129, 0.225_806_5, 0.0, 0.0], 1e-6),
+            (Filter::MITCHELL,
+             [0.888_889, 0.740_389, 0.256_076_4, -0.014_222_3, -0.019_499_9, 0.0],
+             [0.888_889, 0.775_745_1, 0.298_598_8, -0.005_042_5, -0.021_632_2, 0.0], 1e-6),
+            (Filter::Mitchell { b: 0.5, c: 0.25 },
+             [0.833_333_4, 0.702_833_4, 0.270_833_3, 0.010_666_6, -0.013_499_9, 0.0],
+             [0.833_333_4, 0.733_974_5, 0.309_383_2, 0.020_800_5, -0.014_825_7, 0.0], 1e-6),
+            (Filter::CatmullRom,
+             [1.0, 0.8155, 0.226_562_5, -0.064_000_1, -0.031_499_9, 0.0],
+             [1.0, 0.859_286_4, 0.277_03, -0.056_728_5, -0.035_245_7, 0.0], 1e-6),
+            (Filter::LANCZOS,
+             [1.0, 0.844_343_1, 0.270_189_8, -0.118_000_6, -0.083_231_1, 0.024_317_1],
+             [1.0, 0.853_712_2, 0.366_151_9, -0.102_574_6, -0.099_666_5, 0.028_719_2], 1e-5),
+            (Filter::Lanczos { lobes: 2 },
+             [1.0, 0.826_974_6, 0.235_346_7, -0.078_667, -0.025_753_5, 0.0],
+             [1.0, 0.869_712_7, 0.285_656, -0.070_594_5, -0.029_660_9, 0.0], 1e-5),
+            (Filter::BOX, [1.0, 1.0, 0.0, 0.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0, 0.0, 0.0], 0.0),
+            // Mitsuba's CPU variants evaluate a degree-9 polynomial fit of the Gaussian (its CUDA
+            // variant the exponential, as snell): they differ by less than 10⁻³.
+            (Filter::GAUSSIAN,
+             [0.999_247_1, 0.835_047_8, 0.324_242_6, 0.055_808_4, 0.002_744_1, 0.0],
+             [0.999_247_1, 0.874_983_3, 0.364_836_2, 0.067_070_5, 0.003_252_9, 0.0], 1e-3),
+        ];
+        for (f, eval, table, tol) in cases {
+            let t = f.table();
+            for (k, &x) in xs.iter().enumerate() {
+                // Mitsuba's box is 1 on [−½, ½): the end point 0.5 is outside; snell's includes it,
+                // which no tabulated weight sees.
+                assert!(
+                    (f.eval(x) - eval[k]).abs() <= tol,
+                    "{f:?} eval({x}) = {}",
+                    f.eval(x)
+                );
+                assert!(
+                    (t.weight(x) - table[k]).abs() <= tol,
+                    "{f:?} table({x}) = {}",
+                    t.weight(x)
+                );
+            }
+        }
     }
 
     #[test]
