@@ -338,6 +338,35 @@ fn partial_read_errors_are_clear() {
     let cut = temp_path("cut.exr");
     std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
     assert!(Film::read_partial(&cut).is_err());
+    // A partial film of format 1 (before the weight channel) is refused with a clear message.
+    {
+        use exr::prelude::{
+            AnyChannel, AnyChannels, AttributeValue, Encoding, FlatSamples, Layer, LayerAttributes,
+            SmallVec, Text, WritableImage,
+        };
+        let mut attributes = LayerAttributes::default();
+        attributes.other.insert(
+            Text::from("snellFormat"),
+            AttributeValue::Text(Text::from("snell-partial-film 1")),
+        );
+        let channels = vec![AnyChannel::new("N", FlatSamples::U32(vec![1; 4]))];
+        let layer = Layer::new(
+            (2, 2),
+            attributes,
+            Encoding::SMALL_LOSSLESS,
+            AnyChannels::sort(SmallVec::from_vec(channels)),
+        );
+        let old = temp_path("format1.exr");
+        exr::prelude::Image::from_layer(layer)
+            .write()
+            .to_file(&old)
+            .unwrap();
+        let e = Film::read_partial(&old).unwrap_err().to_string();
+        assert!(
+            e.contains("snell-partial-film 1") && e.contains("re-render"),
+            "{e}"
+        );
+    }
     // A missing file.
     let e = Film::read_partial(&temp_path("missing.exr")).unwrap_err();
     assert!(matches!(e, RenderError::Io { .. }), "{e}");
