@@ -528,7 +528,22 @@ pub static PLUGINS: &[Plugin] = &[
             SRF,
         ],
     ),
-    later(Sensor, "orthographic", RENDERER),
+    yes(
+        Sensor,
+        "orthographic",
+        &[
+            r("to_world"),
+            r("near_clip"),
+            r("far_clip"),
+            quiet(
+                "focus_distance",
+                "an orthographic camera has no lens (Mitsuba reads it on every projective sensor)",
+            ),
+            SHUTTER_OPEN,
+            SHUTTER_CLOSE,
+            SRF,
+        ],
+    ),
     later(Sensor, "radiancemeter", RENDERER),
     later(Sensor, "irradiancemeter", RENDERER),
     later(Sensor, "distant", RENDERER),
@@ -549,7 +564,7 @@ pub static PLUGINS: &[Plugin] = &[
             warn("component_format", "snell writes 32-bit float EXR"),
             warn(
                 "sample_border",
-                "snell's filter importance sampling needs no border",
+                "snell samples only the film's own pixels (Mitsuba's default, false), so with true the image's edge pixels lack the splats of samples beyond the edge",
             ),
             warn("compensate", "snell accumulates exactly (fixed point)"),
             warn("banner", "snell draws no banner"),
@@ -564,9 +579,9 @@ pub static PLUGINS: &[Plugin] = &[
     yes(RFilter, "box", &[]),
     yes(RFilter, "tent", &[r("radius")]),
     yes(RFilter, "gaussian", &[r("stddev")]),
-    later(RFilter, "mitchell", RENDERER),
-    later(RFilter, "catmullrom", RENDERER),
-    later(RFilter, "lanczos", RENDERER),
+    yes(RFilter, "mitchell", &[r("B"), r("C")]),
+    yes(RFilter, "catmullrom", &[]),
+    yes(RFilter, "lanczos", &[r("lobes")]),
     // ----- samplers
     partly(
         Sampler,
