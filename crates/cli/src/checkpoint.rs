@@ -43,6 +43,8 @@ pub struct Meta {
     pub crop: [u32; 4],
     /// Samples per pixel aimed at.
     pub spp: u32,
+    /// Whether `spp` is only the film's limit (a time limit without `--spp`).
+    pub unbounded: bool,
     /// Samples per pixel the film holds.
     pub done: u32,
     /// The output image.
@@ -155,6 +157,7 @@ impl Meta {
             "seed": self.seed,
             "crop": self.crop,
             "spp": self.spp,
+            "unbounded": self.unbounded,
             "done": self.done,
             "output": self.output.to_string_lossy(),
             "requested": self.requested.to_json(),
@@ -204,6 +207,7 @@ impl Meta {
             seed: u("seed")?,
             crop: crop.try_into().ok()?,
             spp: u32::try_from(u("spp")?).ok()?,
+            unbounded: v.get("unbounded")?.as_bool()?,
             done: u32::try_from(u("done")?).ok()?,
             output: PathBuf::from(s("output")?),
             requested: Requested::from_json(v.get("requested")?)?,

@@ -7,7 +7,7 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use snell_render::RenderError;
 use snell_render::core::clock::Stopwatch;
-use snell_render::film::Film;
+use snell_render::film::{Film, max_exact_spp};
 use snell_render::integrator::IntegratorKind;
 use snell_render::io::write_image;
 use snell_render::render::progressive::{self, PassOptions, PassReport, Stop, render_passes};
@@ -308,9 +308,13 @@ pub fn run(args: &RenderArgs) -> Result<Option<u8>> {
         progress: Some(true),
     };
     // clap has already checked the integrator's name, so only --max-depth can be refused here.
-    let job = RenderJob::new(&scene)
+    let mut job = RenderJob::new(&scene)
         .overrides(&overrides)
         .map_err(|e| BadInput(format!("--max-depth: {e}")))?;
+    if unbounded {
+        // As many as the film keeps exact with this filter.
+        job.settings.spp = MAX_SPP.min(max_exact_spp(&job.settings.filter));
+    }
     for w in &scene.warnings {
         eprintln!("warning: {w}");
     }
@@ -338,6 +342,7 @@ pub fn run(args: &RenderArgs) -> Result<Option<u8>> {
         seed: job.settings.seed,
         crop,
         spp: job.settings.spp,
+        unbounded,
         done: 0,
         output: std::path::absolute(&output).unwrap_or_else(|_| output.clone()),
         requested: checkpoint::Requested {
@@ -482,7 +487,7 @@ fn fill_from_checkpoint(args: &mut RenderArgs, meta: &checkpoint::Meta) -> Resul
         args.spp = match (r.spp, args.time_limit) {
             (Some(n), _) => Some(n),
             (None, Some(_)) => None,
-            (None, None) if meta.spp < MAX_SPP => Some(meta.spp),
+            (None, None) if !meta.unbounded => Some(meta.spp),
             (None, None) => bail!(BadInput(
                 "--resume: the checkpoint is of a render under --time-limit without --spp; \
                  give --spp N or --time-limit to continue it"
