@@ -3,7 +3,7 @@
 //! [`crate::render::RenderJob`].
 
 use crate::Color;
-use crate::accel::Geometry;
+use crate::accel::{Geometry, Instance, ShapeGroup};
 use crate::bsdf::{Bsdf, Conductor, Roughness};
 use crate::camera::Camera;
 use crate::core::{Ray, SurfaceHit};
@@ -44,6 +44,10 @@ pub struct SceneBuilder {
     shape_material: Vec<u32>,
     shape_light: Vec<Option<u32>>,
     lights: Vec<Light>,
+    /// Shape groups: their shapes and each shape's material (built at [`SceneBuilder::build`]).
+    groups: Vec<Vec<(Shape, u32)>>,
+    /// Instances: group id and `to_world`.
+    instances: Vec<(u32, glam::Affine3A)>,
     camera: Option<Camera>,
     integrator: Integrator,
     settings: RenderSettings,
@@ -59,6 +63,8 @@ impl SceneBuilder {
             shape_material: Vec::new(),
             shape_light: Vec::new(),
             lights: Vec::new(),
+            groups: Vec::new(),
+            instances: Vec::new(),
             camera: None,
             integrator: Integrator::default(),
             settings: RenderSettings::default(),
@@ -74,6 +80,40 @@ impl SceneBuilder {
 
     /// Adds a shape with a material id, returning the shape's id.
     pub fn shape(&mut self, shape: Shape, material: u32) -> Result<u32, RenderError> {
+        self.check_material(material)?;
+        self.shapes.push(shape);
+        self.shape_material.push(material);
+        self.shape_light.push(None);
+        Ok(self.shapes.len() as u32 - 1)
+    }
+
+    /// Adds a shape group (Mitsuba's `shapegroup`): shapes with their material ids, invisible on their
+    /// own, stored and built once however often [`SceneBuilder::instance`] places them. Returns the
+    /// group's id. Group shapes cannot emit (Mitsuba: "Instancing of emitters is not supported"); at
+    /// [`SceneBuilder::build`] they get the shape ids after every directly added shape.
+    pub fn shape_group(&mut self, shapes: Vec<(Shape, u32)>) -> Result<u32, RenderError> {
+        for (_, material) in &shapes {
+            self.check_material(*material)?;
+        }
+        self.groups.push(shapes);
+        Ok(self.groups.len() as u32 - 1)
+    }
+
+    /// Places shape group `group` under `to_world` (Mitsuba's `instance`).
+    pub fn instance(&mut self, group: u32, to_world: glam::Affine3A) -> Result<(), RenderError> {
+        if group as usize >= self.groups.len() {
+            return Err(RenderError::invalid(
+                "shape group id",
+                group,
+                format!("one of the {} groups added", self.groups.len()),
+            ));
+        }
+        crate::shape::check_transform("instance", &to_world)?;
+        self.instances.push((group, to_world));
+        Ok(())
+    }
+
+    fn check_material(&self, material: u32) -> Result<(), RenderError> {
         if material as usize >= self.materials.len() {
             return Err(RenderError::invalid(
                 "material id",
@@ -81,10 +121,7 @@ impl SceneBuilder {
                 format!("one of the {} materials added", self.materials.len()),
             ));
         }
-        self.shapes.push(shape);
-        self.shape_material.push(material);
-        self.shape_light.push(None);
-        Ok(self.shapes.len() as u32 - 1)
+        Ok(())
     }
 
     /// Adds a shape that also emits `radiance` from its front side (an area light).
@@ -174,7 +211,7 @@ impl SceneBuilder {
     }
 
     /// Builds the BVH and finishes the scene.
-    pub fn build(self) -> Result<Scene, RenderError> {
+    pub fn build(mut self) -> Result<Scene, RenderError> {
         let camera = self
             .camera
             .ok_or_else(|| RenderError::invalid("scene", "no camera", "a camera"))?;
@@ -197,10 +234,24 @@ impl SceneBuilder {
                 )
             })
             .collect();
+        // Each group is built once; its shapes take the ids after the direct shapes, in order.
+        let mut groups = Vec::with_capacity(self.groups.len());
+        for shapes in std::mem::take(&mut self.groups) {
+            let base = self.shape_material.len() as u32;
+            let (shapes, materials): (Vec<Shape>, Vec<u32>) = shapes.into_iter().unzip();
+            self.shape_light.extend(materials.iter().map(|_| None));
+            self.shape_material.extend(materials);
+            groups.push(std::sync::Arc::new(ShapeGroup::new(shapes, base)?));
+        }
+        let instances = self
+            .instances
+            .iter()
+            .map(|&(g, m)| Instance::new(groups[g as usize].clone(), m))
+            .collect::<Result<Vec<_>, _>>()?;
         Ok(Scene {
             name: self.name,
             warnings,
-            geometry: Geometry::new(self.shapes)?,
+            geometry: Geometry::with_instances(self.shapes, instances)?,
             materials: self.materials,
             shape_material: self.shape_material,
             shape_light: self.shape_light,

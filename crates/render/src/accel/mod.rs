@@ -4,11 +4,17 @@
 //! Primitive ids are global: shape 0's primitives first (a mesh's triangles in order, an analytic shape
 //! one id), then shape 1's, and so on. Triangle vertices are copied in BVH leaf order ("slots"), so a
 //! leaf reads its triangles from contiguous memory without an index indirection.
+//!
+//! [`Instance`]s (`instance.rs`, Mitsuba's `shapegroup` + `instance`) follow the shapes, one primitive
+//! id each: the top level of a two-level structure whose lower level is each group's own `Geometry`.
 
 use glam::Vec3;
 
 pub mod bvh;
+pub mod instance;
 pub mod triangles;
+
+pub use instance::{Instance, ShapeGroup};
 
 use crate::RenderError;
 use crate::core::{Aabb, Ray, SurfaceHit};
@@ -22,6 +28,8 @@ enum Slot {
     Triangle([Vec3; 3]),
     /// An analytic shape, by index.
     Analytic(u32),
+    /// An instance of a shape group, by index into `Geometry::instances`.
+    Instance(u32),
 }
 
 /// All shapes of a scene under one BVH.
@@ -32,12 +40,23 @@ pub struct Geometry {
     prim_start: Vec<u32>,
     bvh: Bvh,
     slots: Vec<Slot>,
+    instances: Vec<Instance>,
 }
 
 impl Geometry {
     /// Flatten the shapes' primitives and build the BVH.
     pub fn new(shapes: Vec<Shape>) -> Result<Geometry, RenderError> {
-        let total: usize = shapes.iter().map(Shape::primitive_count).sum();
+        Geometry::with_instances(shapes, Vec::new())
+    }
+
+    /// [`Geometry::new`] with instances of shape groups after the shapes, one primitive each (global
+    /// primitive ids after the shapes', in order; an instance of an empty group has none).
+    pub fn with_instances(
+        shapes: Vec<Shape>,
+        instances: Vec<Instance>,
+    ) -> Result<Geometry, RenderError> {
+        let total: usize =
+            shapes.iter().map(Shape::primitive_count).sum::<usize>() + instances.len();
         if total > u32::MAX as usize / 2 || shapes.len() > u32::MAX as usize / 2 {
             return Err(RenderError::invalid(
                 "primitive count",
@@ -59,11 +78,17 @@ impl Geometry {
             }
         }
         prim_start.push(prims.len() as u32);
+        prims.extend(
+            (0..instances.len() as u32)
+                .filter(|&i| !instances[i as usize].bounds().is_empty())
+                .map(Slot::Instance),
+        );
         let bounds: Vec<Aabb> = prims
             .iter()
             .map(|p| match *p {
                 Slot::Triangle(t) => Aabb::from_points(t),
                 Slot::Analytic(s) => shapes[s as usize].bounds(),
+                Slot::Instance(i) => instances[i as usize].bounds(),
             })
             .collect();
         let centroids: Vec<Vec3> = bounds.iter().map(Aabb::centroid).collect();
@@ -80,7 +105,13 @@ impl Geometry {
             prim_start,
             bvh,
             slots,
+            instances,
         })
+    }
+
+    /// The instances, in the order given to [`Geometry::with_instances`].
+    pub fn instances(&self) -> &[Instance] {
+        &self.instances
     }
 
     /// The shapes, in the order given to [`Geometry::new`].
@@ -93,7 +124,7 @@ impl Geometry {
         self.bvh.bounds()
     }
 
-    /// Number of primitives (triangles plus analytic shapes).
+    /// Number of primitives (triangles, analytic shapes and instances).
     pub fn primitive_count(&self) -> usize {
         self.slots.len()
     }
@@ -106,7 +137,13 @@ impl Geometry {
     /// Bytes held by the acceleration structure: BVH nodes, primitive index array and the slot-ordered
     /// triangle copies (the shapes' own vertex arrays are not counted).
     pub fn accel_memory_bytes(&self) -> usize {
-        self.bvh.memory_bytes() + self.slots.len() * size_of::<Slot>()
+        self.bvh.memory_bytes()
+            + self.slots.len() * size_of::<Slot>()
+            + self
+                .instances
+                .iter()
+                .map(Instance::memory_bytes)
+                .sum::<usize>()
     }
 
     /// Shape index and local primitive index of global primitive `prim`.
@@ -121,6 +158,15 @@ impl Geometry {
         match slot {
             Slot::Triangle(v) => intersect_triangle(tr, v, t_max).map(|h| h.0),
             Slot::Analytic(s) => self.shapes[*s as usize].intersect_analytic(ray, t_max),
+            Slot::Instance(i) => self.instances[*i as usize].intersect_t(ray, t_max),
+        }
+    }
+
+    #[inline(always)]
+    fn slot_occluded(&self, slot: &Slot, tr: &TriangleRay, ray: &Ray, t_max: f32) -> bool {
+        match slot {
+            Slot::Instance(i) => self.instances[*i as usize].occluded(ray, t_max),
+            Slot::Triangle(_) | Slot::Analytic(_) => self.slot_t(slot, tr, ray, t_max).is_some(),
         }
     }
 
@@ -133,6 +179,9 @@ impl Geometry {
         ray: &Ray,
         t_max: f32,
     ) -> Option<SurfaceHit> {
+        if let Slot::Instance(i) = slot {
+            return self.instances[*i as usize].hit(ray, t_max, prim);
+        }
         let (s, local) = self.locate(prim);
         let shape = &self.shapes[s];
         match slot {
@@ -141,6 +190,7 @@ impl Geometry {
                 shape.hit_triangle(local, v, t, b, s as u32, prim)
             }
             Slot::Analytic(_) => shape.hit_analytic(ray, t_max, s as u32, prim),
+            Slot::Instance(_) => None,
         }
     }
 
@@ -160,12 +210,22 @@ impl Geometry {
         hit
     }
 
+    /// The distance of the closest intersection with `0 < t < t_max`, without its hit record (what an
+    /// instance's nested traversal needs).
+    pub fn intersect_t(&self, ray: &Ray, t_max: f32) -> Option<f32> {
+        let tr = TriangleRay::new(ray);
+        let slots = &self.slots[..];
+        self.bvh
+            .traverse_slots(ray, t_max, |i, r, t| self.slot_t(&slots[i], &tr, r, t))
+            .map(|(_, t)| t)
+    }
+
     /// Whether anything lies on the ray within `0 < t < t_max` (shadow rays).
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
         let tr = TriangleRay::new(ray);
         let slots = &self.slots[..];
         self.bvh.any_hit_slots(ray, t_max, |i, r, t| {
-            self.slot_t(&slots[i], &tr, r, t).is_some()
+            self.slot_occluded(&slots[i], &tr, r, t)
         })
     }
 
@@ -196,6 +256,6 @@ impl Geometry {
         let tr = TriangleRay::new(ray);
         self.slots
             .iter()
-            .any(|s| self.slot_t(s, &tr, ray, t_max).is_some())
+            .any(|s| self.slot_occluded(s, &tr, ray, t_max))
     }
 }
