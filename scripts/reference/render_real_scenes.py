@@ -32,6 +32,7 @@ SCENES = {
     "roughconductor_aniso_aluminium": (360, 270, 600, 450),
     "veach_mis_roughconductor": None,
     "sphere_grid_envmap": None,
+    "instancing_shapegroup": None,
 }
 
 

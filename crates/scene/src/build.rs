@@ -29,6 +29,9 @@ use std::sync::Arc;
 mod bsdf_layered;
 #[path = "bsdf_rough.rs"]
 mod bsdf_rough;
+#[path = "shapes.rs"]
+mod shapes;
+use shapes::nested;
 
 /// An enum of the plugins of one kind that the loader builds, parsed from the `type` name, so that
 /// every match over them is exhaustive: a plugin added to the table and not here is an internal error
@@ -82,6 +85,8 @@ plugin_enum!(
         Obj = "obj",
         Ply = "ply",
         Serialized = "serialized",
+        ShapeGroup = "shapegroup",
+        Instance = "instance",
     }
 );
 
@@ -137,6 +142,8 @@ pub(crate) struct Builder<'a> {
     default_material: Option<u32>,
     black_material: Option<u32>,
     image_cache: HashMap<(PathBuf, bool), Arc<Image>>,
+    /// Shape group id per `shapegroup` element (by address), so a group is built once.
+    group_cache: HashMap<usize, u32>,
     camera_seen: bool,
     integrator_seen: bool,
     settings: RenderSettings,
@@ -235,6 +242,7 @@ impl<'a> Builder<'a> {
             default_material: None,
             black_material: None,
             image_cache: HashMap::new(),
+            group_cache: HashMap::new(),
             camera_seen: false,
             integrator_seen: false,
             settings: RenderSettings {
@@ -1055,6 +1063,24 @@ impl<'a> Builder<'a> {
     }
 
     fn shape(&mut self, e: &'a Elem) -> Result<(), SceneError> {
+        // Groups and instances are built in `shapes.rs`.
+        match plugin_type(e)?.name {
+            "shapegroup" => return self.shape_group(e).map(|_| ()),
+            "instance" => return self.instance(e),
+            _ => {}
+        }
+        let (shape, material, radiance) = self.shape_parts(e)?;
+        match radiance {
+            None => self.b.shape(shape, material),
+            Some(r) => self.b.emitter(shape, material, r),
+        }
+        .map_err(render_err(&e.loc))?;
+        Ok(())
+    }
+
+    /// A shape (not a group or an instance, which are errors here: inside a group they would nest)
+    /// with its material and, if it emits, its radiance.
+    fn shape_parts(&mut self, e: &'a Elem) -> Result<(Shape, u32, Option<Color>), SceneError> {
         let spec = plugin_type(e)?;
         let ty = spec.name;
         let p = self.params(e, spec)?;
@@ -1075,6 +1101,9 @@ impl<'a> Builder<'a> {
             ShapePlugin::Obj => self.mesh(&p, MeshFormat::Obj, to_world)?,
             ShapePlugin::Ply => self.mesh(&p, MeshFormat::Ply, to_world)?,
             ShapePlugin::Serialized => self.mesh(&p, MeshFormat::Serialized, to_world)?,
+            // Mitsuba's messages; top-level groups and instances never reach here.
+            ShapePlugin::ShapeGroup => return Err(nested(e, "Nested ShapeGroup is not permitted")),
+            ShapePlugin::Instance => return Err(nested(e, "Nested instancing is not permitted")),
         }
         .map_err(render_err(&e.loc))?
         .flip_normals(flip);
@@ -1122,12 +1151,7 @@ impl<'a> Builder<'a> {
             }
         };
         p.finish(&mut self.warnings)?;
-        match radiance {
-            None => self.b.shape(shape, material),
-            Some(r) => self.b.emitter(shape, material, r),
-        }
-        .map_err(render_err(&e.loc))?;
-        Ok(())
+        Ok((shape, material, radiance))
     }
 
     fn area(&mut self, e: &'a Elem) -> Result<Color, SceneError> {

@@ -1,0 +1,94 @@
+//! Mitsuba's `shapegroup` and `instance`: a group's shapes are built once, as a
+//! [`snell_render::accel::ShapeGroup`] with its own BVH, and placed by each instance's `to_world`.
+//! The rules and messages are Mitsuba 3.9's: a group holds shapes only (no emitters, sensors,
+//! nested groups or instances); an instance holds exactly one shape group, given inline or through
+//! `<ref>`; the materials are the group's shapes' own.
+
+use super::{Builder, render_err};
+use crate::error::SceneError;
+use crate::params::plugin_type;
+use crate::xml::Elem;
+
+/// A structure error with Mitsuba's message for a group or instance that nests what it cannot.
+pub(crate) fn nested(e: &Elem, message: &str) -> SceneError {
+    SceneError::Structure {
+        location: e.loc.clone(),
+        message: message.to_string(),
+    }
+}
+
+impl<'a> Builder<'a> {
+    /// Builds the `shapegroup` element `e` once (later uses get the same group id).
+    pub(super) fn shape_group(&mut self, e: &'a Elem) -> Result<u32, SceneError> {
+        let key = e as *const Elem as usize;
+        if let Some(&g) = self.group_cache.get(&key) {
+            return Ok(g);
+        }
+        let spec = plugin_type(e)?;
+        let p = self.params(e, spec)?;
+        for tag in ["emitter", "sensor"] {
+            if let Some(o) = p.objects(tag).first() {
+                let what = if tag == "emitter" {
+                    "emitters"
+                } else {
+                    "sensors"
+                };
+                return Err(nested(
+                    o.elem,
+                    &format!("Instancing of {what} is not supported"),
+                ));
+            }
+        }
+        let mut shapes = Vec::new();
+        for o in p.objects("shape") {
+            let (shape, material, radiance) = self.shape_parts(o.elem)?;
+            if radiance.is_some() {
+                return Err(nested(o.elem, "Instancing of emitters is not supported"));
+            }
+            shapes.push((shape, material));
+        }
+        p.finish(&mut self.warnings)?;
+        let g = self.b.shape_group(shapes).map_err(render_err(&e.loc))?;
+        self.group_cache.insert(key, g);
+        Ok(g)
+    }
+
+    /// Places the shape group of the `instance` element `e` under its `to_world`.
+    pub(super) fn instance(&mut self, e: &'a Elem) -> Result<(), SceneError> {
+        let spec = plugin_type(e)?;
+        let p = self.params(e, spec)?;
+        let to_world = p.transform("to_world")?;
+        let mut group = None;
+        for tag in ["shape", "bsdf", "emitter", "sensor", "texture", "medium"] {
+            for o in p.objects(tag) {
+                let is_group =
+                    o.elem.tag == "shape" && o.elem.attr("type").is_some_and(|t| t.value == "shapegroup");
+                if !is_group {
+                    return Err(SceneError::Structure {
+                        location: o.loc.clone(),
+                        message: "Only a shapegroup can be specified in an instance.".into(),
+                    });
+                }
+                if group.is_some() {
+                    return Err(SceneError::Structure {
+                        location: o.loc.clone(),
+                        message: "Only a single shapegroup can be specified per instance.".into(),
+                    });
+                }
+                group = Some(o.elem);
+            }
+        }
+        let Some(g) = group else {
+            return Err(SceneError::Structure {
+                location: e.loc.clone(),
+                message: "A reference to a 'shapegroup' must be specified!".into(),
+            });
+        };
+        p.finish(&mut self.warnings)?;
+        let g = self.shape_group(g)?;
+        self.b
+            .instance(g, to_world)
+            .map_err(render_err(&e.loc))?;
+        Ok(())
+    }
+}
