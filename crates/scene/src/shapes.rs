@@ -61,8 +61,8 @@ impl<'a> Builder<'a> {
         let mut group = None;
         for tag in ["shape", "bsdf", "emitter", "sensor", "texture", "medium"] {
             for o in p.objects(tag) {
-                let is_group =
-                    o.elem.tag == "shape" && o.elem.attr("type").is_some_and(|t| t.value == "shapegroup");
+                let is_group = o.elem.tag == "shape"
+                    && o.elem.attr("type").is_some_and(|t| t.value == "shapegroup");
                 if !is_group {
                     return Err(SceneError::Structure {
                         location: o.loc.clone(),
@@ -86,9 +86,7 @@ impl<'a> Builder<'a> {
         };
         p.finish(&mut self.warnings)?;
         let g = self.shape_group(g)?;
-        self.b
-            .instance(g, to_world)
-            .map_err(render_err(&e.loc))?;
+        self.b.instance(g, to_world).map_err(render_err(&e.loc))?;
         Ok(())
     }
 }
