@@ -356,6 +356,26 @@ fn area_sampling_is_on_the_surface_and_uniform() {
             }),
         ),
         (
+            "cylinder",
+            Shape::cylinder(
+                Vec3::new(0.5, -1.0, 0.2),
+                Vec3::new(-1.0, 1.0, 2.0),
+                0.7,
+                Affine3A::from_rotation_z(0.4),
+            )
+            .unwrap(),
+            // 2π r ℓ, ℓ = |p1 − p0| = √(1.5² + 2² + 1.8²).
+            2.0 * PI * 0.7 * (1.5f32 * 1.5 + 4.0 + 1.8 * 1.8).sqrt(),
+            Box::new(|p: Vec3| {
+                let q = Affine3A::from_rotation_z(-0.4).transform_point3(p);
+                let (p0, p1) = (Vec3::new(0.5, -1.0, 0.2), Vec3::new(-1.0, 1.0, 2.0));
+                let a = (p1 - p0).normalize();
+                let z = (q - p0).dot(a);
+                let r = (q - p0 - z * a).length();
+                (r - 0.7).abs() < 1e-5 && z > -1e-5 && z < (p1 - p0).length() + 1e-5
+            }),
+        ),
+        (
             "mesh",
             Shape::mesh(TriangleMesh::icosphere(3), mesh_xf).unwrap(),
             f32::NAN,

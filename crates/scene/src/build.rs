@@ -85,6 +85,7 @@ plugin_enum!(
         Obj = "obj",
         Ply = "ply",
         Serialized = "serialized",
+        Cylinder = "cylinder",
         ShapeGroup = "shapegroup",
         Instance = "instance",
     }
@@ -1101,6 +1102,7 @@ impl<'a> Builder<'a> {
             ShapePlugin::Obj => self.mesh(&p, MeshFormat::Obj, to_world)?,
             ShapePlugin::Ply => self.mesh(&p, MeshFormat::Ply, to_world)?,
             ShapePlugin::Serialized => self.mesh(&p, MeshFormat::Serialized, to_world)?,
+            ShapePlugin::Cylinder => self.cylinder(&p, to_world)?,
             // Mitsuba's messages; top-level groups and instances never reach here.
             ShapePlugin::ShapeGroup => return Err(nested(e, "Nested ShapeGroup is not permitted")),
             ShapePlugin::Instance => return Err(nested(e, "Nested instancing is not permitted")),

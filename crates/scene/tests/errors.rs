@@ -103,7 +103,7 @@ fn unsupported_mitsuba_plugins_are_errors_not_substitutes() {
             "pplastic",
             34,
         ),
-        (r#"<shape type="cylinder"/>"#, "cylinder", 14),
+        (r#"<shape type="sdfgrid"/>"#, "sdfgrid", 14),
         (r#"<emitter type="projector"/>"#, "projector", 16),
     ] {
         let e = err(&scene(body));

@@ -166,3 +166,57 @@ fn what_cannot_nest_is_mitsubas_error() {
     )));
     assert_eq!(e.location().line, 9, "{e}");
 }
+
+#[test]
+fn cylinder_parameters_and_warnings() {
+    // Defaults: p0 = 0, p1 = +z, radius 1.
+    let (s, w) = load_str(
+        &scene(r#"<shape type="cylinder"/>"#),
+        "t.xml",
+        std::env::temp_dir(),
+        &[],
+    )
+    .unwrap();
+    assert!(w.is_empty(), "{w:?}");
+    let b = s.geometry().shapes()[0].bounds();
+    assert!((b.min - Vec3::new(-1.0, -1.0, 0.0)).abs().max_element() < 1e-5, "{b:?}");
+    assert!((b.max - Vec3::new(1.0, 1.0, 1.0)).abs().max_element() < 1e-5, "{b:?}");
+    assert!((s.geometry().shapes()[0].area() - 2.0 * std::f32::consts::PI).abs() < 1e-5);
+    let (s, _) = load_str(
+        &scene(
+            r#"<shape type="cylinder"><point name="p0" x="1" y="0" z="0"/>
+<point name="p1" x="1" y="3" z="0"/><float name="radius" value="0.25"/>
+<boolean name="flip_normals" value="true"/></shape>"#,
+        ),
+        "t.xml",
+        std::env::temp_dir(),
+        &[],
+    )
+    .unwrap();
+    let h = s
+        .intersect(&Ray::new(Vec3::new(1.0, 1.0, 5.0), -Vec3::Z), f32::INFINITY)
+        .unwrap();
+    assert!((h.p - Vec3::new(1.0, 1.0, 0.25)).length() < 1e-5, "{}", h.p);
+    assert!((h.ng + Vec3::Z).length() < 1e-5, "flipped: {}", h.ng);
+    // A non-uniform scale across the axis: Mitsuba warns and keeps a circular cross-section.
+    let (_, w) = load_str(
+        &scene(
+            r#"<shape type="cylinder"><transform name="to_world"><scale x="2" y="1" z="1"/></transform></shape>"#,
+        ),
+        "t.xml",
+        std::env::temp_dir(),
+        &[],
+    )
+    .unwrap();
+    assert!(
+        w.iter().any(|w| w.to_string().contains("cylinder")),
+        "{w:?}"
+    );
+    // Zero radius, coincident end points.
+    let e = err(&scene(r#"<shape type="cylinder"><float name="radius" value="0"/></shape>"#));
+    assert_eq!(e.location().line, 3, "{e}");
+    let e = err(&scene(
+        r#"<shape type="cylinder"><point name="p1" x="0" y="0" z="0"/></shape>"#,
+    ));
+    assert_eq!(e.location().line, 3, "{e}");
+}

@@ -1,5 +1,6 @@
 //! Analytic shapes in object space, intersected in double precision: the unit sphere, the square
-//! [-1,1]² and the unit disk in z = 0, and the cube [-1,1]³, under an affine `to_world`.
+//! [-1,1]² and the unit disk in z = 0, the cube [-1,1]³, and the open cylinder x² + y² = 1,
+//! 0 ≤ z ≤ 1, under an affine `to_world`.
 
 use glam::{Affine3A, DAffine3, DMat3, DVec3, Vec2, Vec3};
 
@@ -15,6 +16,9 @@ pub(super) enum AnalyticKind {
     Rectangle,
     Disk,
     Cuboid,
+    /// Mitsuba's `cylinder`, without end caps; its `to_world` scales x and y alike, keeps them
+    /// orthogonal to the axis (see [`cylinder_transform`]).
+    Cylinder,
 }
 
 /// An analytic shape with its transforms and sampling data.
@@ -105,6 +109,23 @@ impl Analytic {
                     det_abs * sum * 4.0 * std::f64::consts::PI / (nz * nphi) as f64
                 }
             }
+            AnalyticKind::Cylinder => {
+                let (r0, r1, len) = (cx.length(), cy.length(), cz.length());
+                let tol = 1e-5;
+                if (r0 - r1).abs() > tol * r0.max(r1)
+                    || cx.dot(cy).abs() > tol * r0 * r1
+                    || cx.dot(cz).abs() > tol * r0 * len
+                    || cy.dot(cz).abs() > tol * r1 * len
+                {
+                    return Err(RenderError::invalid(
+                        format!("{what} transform"),
+                        format!("{l:?}"),
+                        "a rotation, one radius across the axis and a length (no shear)",
+                    ));
+                }
+                // 2π r ℓ.
+                2.0 * std::f64::consts::PI * r0 * len
+            }
             AnalyticKind::Rectangle => 4.0 * cx.cross(cy).length(),
             AnalyticKind::Disk => std::f64::consts::PI * cx.cross(cy).length(),
             AnalyticKind::Cuboid => {
@@ -134,12 +155,22 @@ impl Analytic {
                 let c = DVec3::new(
                     if k & 1 == 0 { -1.0 } else { 1.0 },
                     if k & 2 == 0 { -1.0 } else { 1.0 },
-                    if matches!(kind, AnalyticKind::Rectangle | AnalyticKind::Disk) {
-                        0.0
-                    } else if k & 4 == 0 {
-                        -1.0
-                    } else {
-                        1.0
+                    match kind {
+                        AnalyticKind::Rectangle | AnalyticKind::Disk => 0.0,
+                        AnalyticKind::Cylinder => {
+                            if k & 4 == 0 {
+                                0.0
+                            } else {
+                                1.0
+                            }
+                        }
+                        AnalyticKind::Sphere | AnalyticKind::Cuboid => {
+                            if k & 4 == 0 {
+                                -1.0
+                            } else {
+                                1.0
+                            }
+                        }
                     },
                 );
                 tw.transform_point3(c).as_vec3()
@@ -351,6 +382,61 @@ impl Analytic {
                     ),
                 })
             }
+            AnalyticKind::Cylinder => {
+                // x² + y² = 1 in the xy plane; the same accurate discriminant as the sphere's.
+                let a = d.x * d.x + d.y * d.y;
+                if a == 0.0 {
+                    return None;
+                }
+                let b = o.x * d.x + o.y * d.y;
+                let c = o.x * o.x + o.y * o.y - 1.0;
+                let (vx, vy) = (o.x - (b / a) * d.x, o.y - (b / a) * d.y);
+                let v = (vx * vx + vy * vy).sqrt();
+                let disc = a * (1.0 - v) * (1.0 + v);
+                if disc < 0.0 {
+                    return None;
+                }
+                let root = disc.sqrt();
+                let q = -(b + root.copysign(b));
+                let (mut t0, mut t1) = (q / a, if q != 0.0 { c / q } else { q / a });
+                if t0 > t1 {
+                    std::mem::swap(&mut t0, &mut t1);
+                }
+                // Open ends: a root counts only where 0 ≤ z ≤ 1 (Mitsuba takes the near root there,
+                // else the far one).
+                let on = |t: f64| {
+                    let z = o.z + t * d.z;
+                    (0.0..=1.0).contains(&z)
+                };
+                let t = if valid(t0) && on(t0) {
+                    t0
+                } else if valid(t1) && on(t1) {
+                    t1
+                } else {
+                    return None;
+                };
+                if !FULL {
+                    return Some(t_only(t));
+                }
+                let p = o + t * d;
+                let rxy = (p.x * p.x + p.y * p.y).sqrt();
+                if rxy == 0.0 {
+                    return None;
+                }
+                let p = DVec3::new(p.x / rxy, p.y / rxy, p.z.clamp(0.0, 1.0));
+                let mut phi = p.y.atan2(p.x);
+                if phi < 0.0 {
+                    phi += 2.0 * std::f64::consts::PI;
+                }
+                Some(ObjectHit {
+                    t,
+                    p_obj: p,
+                    n_obj: DVec3::new(p.x, p.y, 0.0),
+                    // u = φ/2π: ∂p/∂u ∝ (−y, x, 0); v = z along the axis.
+                    dpdu_obj: DVec3::new(-p.y, p.x, 0.0),
+                    uv: Vec2::new((phi / (2.0 * std::f64::consts::PI)) as f32, p.z as f32),
+                })
+            }
             // Planar shapes returned above.
             AnalyticKind::Rectangle | AnalyticKind::Disk => None,
             AnalyticKind::Cuboid => {
@@ -443,6 +529,13 @@ impl Analytic {
             AnalyticKind::Rectangle => {
                 (DVec3::new(2.0 * u.x - 1.0, 2.0 * u.y - 1.0, 0.0), DVec3::Z)
             }
+            AnalyticKind::Cylinder => {
+                // Mitsuba's mapping: z = u.x, φ = 2π u.y (uniform by area: the area element is
+                // r ℓ dφ dz everywhere).
+                let phi = 2.0 * std::f64::consts::PI * u.y;
+                let n = DVec3::new(phi.cos(), phi.sin(), 0.0);
+                (DVec3::new(n.x, n.y, u.x), n)
+            }
             AnalyticKind::Disk => {
                 let r = u.x.sqrt();
                 let phi = 2.0 * std::f64::consts::PI * u.y;
@@ -463,4 +556,49 @@ impl Analytic {
             }
         }
     }
+}
+
+/// Mitsuba 3's `cylinder` placement: `to_world · translate(p0) · to_frame(axis) · scale(r, r, ℓ)` with
+/// `axis = (p1 − p0)/ℓ`, `ℓ = |p1 − p0|` and `to_frame` the frame of [`crate::core::Frame::from_normal`]
+/// (Duff et al., the same basis as Mitsuba's `coordinate_system`, so the uv seam φ = 0 is where
+/// Mitsuba's is). As Mitsuba, the linear part is then split into rotation and stretch (polar
+/// decomposition, Newton's iteration Q ← (Q + Q⁻ᵀ)/2) and only the stretch's diagonal (r, r, ℓ) is
+/// kept: a shear or a non-uniform scale across the axis is dropped. Returns the unit-cylinder
+/// transform `T · Q · diag(r, r, ℓ)`. Normals point outwards also where `Q` is a reflection (as
+/// Mitsuba 3.9.1 renders it: checked with a mirrored `to_world`).
+pub(super) fn cylinder_transform(
+    p0: Vec3,
+    p1: Vec3,
+    radius: f32,
+    to_world: Affine3A,
+) -> Option<Affine3A> {
+    let (p0, p1) = (p0.as_dvec3(), p1.as_dvec3());
+    let axis = p1 - p0;
+    let len = axis.length();
+    if !(len > 0.0 && len.is_finite() && radius != 0.0 && radius.is_finite()) {
+        return None;
+    }
+    let n = (axis / len).as_vec3();
+    let (s, t) = n.any_orthonormal_pair();
+    let frame = DMat3::from_cols(s.as_dvec3(), t.as_dvec3(), n.as_dvec3());
+    let tw = to_world.as_daffine3();
+    let r = f64::from(radius);
+    let m = tw.matrix3 * frame * DMat3::from_diagonal(DVec3::new(r, r, len));
+    let translation = tw.transform_point3(p0);
+    let mut q = m;
+    for _ in 0..25 {
+        let inv_t = q.inverse().transpose();
+        if !inv_t.is_finite() {
+            return None;
+        }
+        q = (q + inv_t) * 0.5;
+    }
+    let stretch = q.transpose() * m;
+    let (radius, length) = (stretch.x_axis.x.abs(), stretch.z_axis.z.abs());
+    let unit = DAffine3 {
+        matrix3: q * DMat3::from_diagonal(DVec3::new(radius, radius, length)),
+        translation,
+    };
+    let a = Affine3A::from_mat3_translation(unit.matrix3.as_mat3(), unit.translation.as_vec3());
+    a.is_finite().then_some(a)
 }

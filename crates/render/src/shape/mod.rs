@@ -1,5 +1,6 @@
-//! Shapes: analytic spheres, rectangles, disks and cuboids (Mitsuba 3's `sphere`, `rectangle`, `disk`,
-//! `cube`) under affine transforms, and triangle meshes stored in world space.
+//! Shapes: analytic spheres, rectangles, disks, cuboids and cylinders (Mitsuba 3's `sphere`,
+//! `rectangle`, `disk`, `cube`, `cylinder`) under affine transforms, and triangle meshes stored in world
+//! space.
 //!
 //! | shape     | object space                        | outside / normal        | uv                      |
 //! |-----------|-------------------------------------|-------------------------|-------------------------|
@@ -7,6 +8,7 @@
 //! | rectangle | the square [-1,1]² in z = 0         | +z                      | ((x+1)/2, (y+1)/2)      |
 //! | disk      | the unit disk in z = 0              | +z                      | (r, φ/2π) as Mitsuba    |
 //! | cuboid    | the cube [-1,1]³                    | outward                 | face coords in [0,1]²   |
+//! | cylinder  | x²+y² = 1, 0 ≤ z ≤ 1 (open ends)    | outward (x, y, 0)       | (φ/2π, z) as Mitsuba    |
 //! | mesh      | triangles, counter-clockwise = front| (p1−p0)×(p2−p0)         | vertex uvs or (b1, b2)  |
 //!
 //! Normals are transformed with the inverse transpose, so "outside" stays outside under any
@@ -142,6 +144,41 @@ impl Shape {
     /// Mitsuba's `disk`: the unit disk in the z = 0 plane, normal +z, under `to_world`.
     pub fn disk(to_world: Affine3A) -> Result<Shape, RenderError> {
         Shape::analytic(AnalyticKind::Disk, "disk", to_world)
+    }
+
+    /// Mitsuba's `cylinder` from `p0` to `p1` with `radius`, under `to_world`: open (no end caps),
+    /// normals outwards, uv = (φ/2π, z/ℓ) around and along the axis, ∂p/∂u along φ (see
+    /// `analytic::cylinder_transform` for how Mitsuba places it; as there, a shear or a non-uniform
+    /// scale across the axis in `to_world` is dropped). Sampling is uniform by area, 1/(2π r ℓ).
+    pub fn cylinder(
+        p0: Vec3,
+        p1: Vec3,
+        radius: f32,
+        to_world: Affine3A,
+    ) -> Result<Shape, RenderError> {
+        check_transform("cylinder", &to_world)?;
+        if !(p0.is_finite() && p1.is_finite() && p0 != p1) {
+            return Err(RenderError::invalid(
+                "cylinder p0, p1",
+                format!("{p0}, {p1}"),
+                "two different finite points",
+            ));
+        }
+        if !(radius.is_finite() && radius != 0.0) {
+            return Err(RenderError::invalid(
+                "cylinder radius",
+                radius,
+                "a finite, non-zero value",
+            ));
+        }
+        let m = analytic::cylinder_transform(p0, p1, radius, to_world).ok_or_else(|| {
+            RenderError::invalid(
+                "cylinder transform",
+                format!("{to_world:?}"),
+                "an invertible transform",
+            )
+        })?;
+        Shape::analytic(AnalyticKind::Cylinder, "cylinder", m)
     }
 
     /// Mitsuba's `cube`: the cube [-1,1]³ with outward normals, under `to_world`.
