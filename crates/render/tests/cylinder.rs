@@ -49,7 +49,14 @@ fn hits_agree_with_mitsuba() {
             Affine3A::IDENTITY,
             [1.0, -10.0, 4.0],
             [0.0, 1.0, 0.0],
-            (11.5, [1.0, 1.5, 4.0], [0.0, -1.0, 0.0], [0.75, 0.5], [3.14159, 0.0, 0.0], 6.2831855),
+            (
+                11.5,
+                [1.0, 1.5, 4.0],
+                [0.0, -1.0, 0.0],
+                [0.75, 0.5],
+                [std::f32::consts::PI, 0.0, 0.0],
+                6.2831855,
+            ),
         ),
         (
             [0.0, 0.0, 0.0],
@@ -133,7 +140,7 @@ fn hits_agree_with_mitsuba() {
                 [0.890499, 0.260169, 0.373261],
                 [0.897518, 0.21826],
                 [-0.938689, 8.0657, -3.38246],
-                54.196468,
+                54.196_47,
             ),
         ),
     ];
@@ -142,10 +149,17 @@ fn hits_agree_with_mitsuba() {
         let s = Shape::cylinder(p0.into(), p1.into(), r, tw)
             .unwrap()
             .flip_normals(flip);
-        assert!((s.area() - area).abs() < 1e-5 * area, "{k}: area {}", s.area());
+        assert!(
+            (s.area() - area).abs() < 1e-5 * area,
+            "{k}: area {}",
+            s.area()
+        );
         let g = Geometry::new(vec![s]).unwrap();
         let h = g
-            .intersect(&Ray::new(o.into(), Vec3::from(d).normalize()), f32::INFINITY)
+            .intersect(
+                &Ray::new(o.into(), Vec3::from(d).normalize()),
+                f32::INFINITY,
+            )
             .unwrap_or_else(|| panic!("case {k} missed"));
         assert!((h.t - t).abs() < 1e-5 * t.max(1.0), "{k}: t {} vs {t}", h.t);
         assert!(close(h.p, p.into(), 2e-5), "{k}: p {} vs {p:?}", h.p);
@@ -157,7 +171,11 @@ fn hits_agree_with_mitsuba() {
             h.uv
         );
         let dpdu = Vec3::from(dpdu).normalize();
-        assert!(close(h.shading.s, dpdu, 2e-5), "{k}: s {} vs {dpdu}", h.shading.s);
+        assert!(
+            close(h.shading.s, dpdu, 2e-5),
+            "{k}: s {} vs {dpdu}",
+            h.shading.s
+        );
     }
 }
 
@@ -197,8 +215,10 @@ fn random_rays_match_the_closed_form() {
         let p0 = rng.next_vec3(-2.0, 2.0);
         let p1 = p0 + rng.unit_vector() * rng.next_range(0.3, 3.0);
         let r = rng.next_range(0.1, 1.5);
-        let g = Geometry::new(vec![Shape::cylinder(p0, p1, r, Affine3A::IDENTITY).unwrap()])
-            .unwrap();
+        let g = Geometry::new(vec![
+            Shape::cylinder(p0, p1, r, Affine3A::IDENTITY).unwrap(),
+        ])
+        .unwrap();
         let c = (p0 + p1) * 0.5;
         for _ in 0..1000 {
             // Origins outside and inside, aimed near the cylinder.
@@ -252,22 +272,42 @@ fn open_ends_and_flip_normals() {
     let (plain, flipped) = (g(false), g(true));
     // Along the axis, through both open ends: nothing.
     for o in [Vec3::new(0.0, 0.0, -5.0), Vec3::new(0.5, 0.2, -5.0)] {
-        assert!(plain.intersect(&Ray::new(o, Vec3::Z), f32::INFINITY).is_none());
+        assert!(
+            plain
+                .intersect(&Ray::new(o, Vec3::Z), f32::INFINITY)
+                .is_none()
+        );
     }
     // Into an open end at an angle: the inside wall, normal still outwards (towards +x there).
     let d = Vec3::new(1.0, 0.0, 1.0).normalize();
-    let h = plain.intersect(&Ray::new(Vec3::new(0.0, 0.0, -0.5), d), f32::INFINITY).unwrap();
+    let h = plain
+        .intersect(&Ray::new(Vec3::new(0.0, 0.0, -0.5), d), f32::INFINITY)
+        .unwrap();
     assert!(close(h.p, Vec3::new(1.0, 0.0, 0.5), 1e-5), "{}", h.p);
     assert!(close(h.ng, Vec3::X, 1e-5));
-    assert!((h.uv - Vec2::new(0.0, 0.25)).abs().max_element() < 1e-5, "{}", h.uv);
-    let h = flipped.intersect(&Ray::new(Vec3::new(0.0, 0.0, -0.5), d), f32::INFINITY).unwrap();
+    assert!(
+        (h.uv - Vec2::new(0.0, 0.25)).abs().max_element() < 1e-5,
+        "{}",
+        h.uv
+    );
+    let h = flipped
+        .intersect(&Ray::new(Vec3::new(0.0, 0.0, -0.5), d), f32::INFINITY)
+        .unwrap();
     assert!(close(h.ng, -Vec3::X, 1e-5));
     // Beyond the ends: a miss.
-    assert!(plain.intersect(&Ray::new(Vec3::new(-5.0, 0.0, 2.5), Vec3::X), f32::INFINITY).is_none());
+    assert!(
+        plain
+            .intersect(&Ray::new(Vec3::new(-5.0, 0.0, 2.5), Vec3::X), f32::INFINITY)
+            .is_none()
+    );
     // From outside, the near wall; from inside, the far one.
-    let h = plain.intersect(&Ray::new(Vec3::new(-5.0, 0.0, 1.0), Vec3::X), f32::INFINITY).unwrap();
+    let h = plain
+        .intersect(&Ray::new(Vec3::new(-5.0, 0.0, 1.0), Vec3::X), f32::INFINITY)
+        .unwrap();
     assert!((h.t - 4.0).abs() < 1e-6 && close(h.ng, -Vec3::X, 1e-6));
-    let h = plain.intersect(&Ray::new(Vec3::new(0.0, 0.0, 1.0), Vec3::X), f32::INFINITY).unwrap();
+    let h = plain
+        .intersect(&Ray::new(Vec3::new(0.0, 0.0, 1.0), Vec3::X), f32::INFINITY)
+        .unwrap();
     assert!((h.t - 1.0).abs() < 1e-6 && close(h.ng, Vec3::X, 1e-6));
     // Invalid input.
     assert!(Shape::cylinder(Vec3::ZERO, Vec3::ZERO, 1.0, Affine3A::IDENTITY).is_err());
@@ -281,10 +321,15 @@ fn spawned_rays_do_not_self_intersect() {
     let mut rng = Pcg32::new(0xC72, 1);
     for scale in [1e-3f32, 1.0, 1e3] {
         let far = Vec3::new(1e3, -1e3, 1e3);
-        let (p0, p1) = (far, far + Vec3::new(0.3, -0.5, 0.8).normalize() * 2.0 * scale);
+        let (p0, p1) = (
+            far,
+            far + Vec3::new(0.3, -0.5, 0.8).normalize() * 2.0 * scale,
+        );
         let r = 0.6 * scale;
-        let g = Geometry::new(vec![Shape::cylinder(p0, p1, r, Affine3A::IDENTITY).unwrap()])
-            .unwrap();
+        let g = Geometry::new(vec![
+            Shape::cylinder(p0, p1, r, Affine3A::IDENTITY).unwrap(),
+        ])
+        .unwrap();
         let c = (p0 + p1) * 0.5;
         let (mut trials, mut self_hits) = (0, 0);
         for _ in 0..3000 {

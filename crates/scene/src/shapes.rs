@@ -41,9 +41,10 @@ impl<'a> Builder<'a> {
         if cx.dot(cy).abs() > tol || cx.dot(cz).abs() > tol || cy.dot(cz).abs() > tol {
             self.warnings.push(Warning {
                 location: p.loc().clone(),
-                message: "cylinder: 'to_world' shears the cylinder; as Mitsuba, only its rotation, \
+                message:
+                    "cylinder: 'to_world' shears the cylinder; as Mitsuba, only its rotation, \
                           radius and length are kept"
-                    .into(),
+                        .into(),
             });
         } else if (cx.length_squared() - cy.length_squared()).abs() > tol {
             self.warnings.push(Warning {

@@ -179,8 +179,14 @@ fn cylinder_parameters_and_warnings() {
     .unwrap();
     assert!(w.is_empty(), "{w:?}");
     let b = s.geometry().shapes()[0].bounds();
-    assert!((b.min - Vec3::new(-1.0, -1.0, 0.0)).abs().max_element() < 1e-5, "{b:?}");
-    assert!((b.max - Vec3::new(1.0, 1.0, 1.0)).abs().max_element() < 1e-5, "{b:?}");
+    assert!(
+        (b.min - Vec3::new(-1.0, -1.0, 0.0)).abs().max_element() < 1e-5,
+        "{b:?}"
+    );
+    assert!(
+        (b.max - Vec3::new(1.0, 1.0, 1.0)).abs().max_element() < 1e-5,
+        "{b:?}"
+    );
     assert!((s.geometry().shapes()[0].area() - 2.0 * std::f32::consts::PI).abs() < 1e-5);
     let (s, _) = load_str(
         &scene(
@@ -213,7 +219,9 @@ fn cylinder_parameters_and_warnings() {
         "{w:?}"
     );
     // Zero radius, coincident end points.
-    let e = err(&scene(r#"<shape type="cylinder"><float name="radius" value="0"/></shape>"#));
+    let e = err(&scene(
+        r#"<shape type="cylinder"><float name="radius" value="0"/></shape>"#,
+    ));
     assert_eq!(e.location().line, 3, "{e}");
     let e = err(&scene(
         r#"<shape type="cylinder"><point name="p1" x="0" y="0" z="0"/></shape>"#,
