@@ -4,7 +4,7 @@
 //! exist: a missing folder is a failure, not a skip.
 
 /// Plugins whose absence may stop a real scene: the materials and media issues' plugins, and the
-/// renderer features listed as needed (cylinder, instancing, spot/projector lights, ptracer, …).
+/// renderer features listed as needed (spot/projector lights, ptracer, …).
 const EXPECTED_BLOCKERS: &[&str] = &[
     // materials issue
     "roughdielectric",
@@ -25,9 +25,6 @@ const EXPECTED_BLOCKERS: &[&str] = &[
     "volpathmis",
     "<medium>",
     // renderer features
-    "cylinder",
-    "shapegroup",
-    "instance",
     "spot",
     "projector",
     "ptracer",
