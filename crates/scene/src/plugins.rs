@@ -306,9 +306,23 @@ pub static PLUGINS: &[Plugin] = &[
     yes(Shape, "instance", &[r("to_world"), SILHOUETTE]),
     later(Shape, "bsplinecurve", RENDERER),
     later(Shape, "linearcurve", RENDERER),
-    later(Shape, "sdfgrid", RENDERER),
-    later(Shape, "ellipsoids", RENDERER),
-    later(Shape, "ellipsoidsmesh", RENDERER),
+    later(
+        Shape,
+        "sdfgrid",
+        "a signed-distance-grid intersector (a renderer feature)",
+    ),
+    later(
+        Shape,
+        "ellipsoids",
+        "clouds of Gaussian ellipsoids (PLY or tensor data, backface-culled) and the volumetric \
+         primitive integrators they are made for (a renderer feature)",
+    ),
+    later(
+        Shape,
+        "ellipsoidsmesh",
+        "clouds of Gaussian ellipsoids (PLY or tensor data, tessellated) and the volumetric \
+         primitive integrators they are made for (a renderer feature)",
+    ),
     later(Shape, "merge", RENDERER),
     later(Shape, "blender", "Blender's in-memory meshes (Python only)"),
     // ----- BSDFs

@@ -228,3 +228,13 @@ fn cylinder_parameters_and_warnings() {
     ));
     assert_eq!(e.location().line, 3, "{e}");
 }
+
+#[test]
+fn ellipsoids_and_sdfgrid_are_not_supported_yet() {
+    for name in ["ellipsoids", "ellipsoidsmesh", "sdfgrid"] {
+        let e = err(&scene(&format!(r#"<shape type="{name}"/>"#)));
+        assert!(matches!(e, SceneError::Unsupported { .. }), "{e}");
+        check(&e, 3, 14, &format!("shape type '{name}'"));
+        assert!(e.to_string().contains("not supported yet"), "{e}");
+    }
+}
