@@ -31,7 +31,6 @@ mod bsdf_layered;
 mod bsdf_rough;
 #[path = "shapes.rs"]
 mod shapes;
-use shapes::nested;
 
 /// An enum of the plugins of one kind that the loader builds, parsed from the `type` name, so that
 /// every match over them is exhaustive: a plugin added to the table and not here is an internal error
@@ -1084,6 +1083,10 @@ impl<'a> Builder<'a> {
     fn shape_parts(&mut self, e: &'a Elem) -> Result<(Shape, u32, Option<Color>), SceneError> {
         let spec = plugin_type(e)?;
         let ty = spec.name;
+        // Before any parameter is read (a group or an instance has none of a shape's).
+        if let Some(err) = shapes::nesting_error(e, ty) {
+            return Err(err);
+        }
         let p = self.params(e, spec)?;
         let to_world = p.transform("to_world")?;
         let flip = p.bool("flip_normals", false)?;
@@ -1103,9 +1106,8 @@ impl<'a> Builder<'a> {
             ShapePlugin::Ply => self.mesh(&p, MeshFormat::Ply, to_world)?,
             ShapePlugin::Serialized => self.mesh(&p, MeshFormat::Serialized, to_world)?,
             ShapePlugin::Cylinder => self.cylinder(&p, to_world)?,
-            // Mitsuba's messages; top-level groups and instances never reach here.
-            ShapePlugin::ShapeGroup => return Err(nested(e, "Nested ShapeGroup is not permitted")),
-            ShapePlugin::Instance => return Err(nested(e, "Nested instancing is not permitted")),
+            // Rejected above (`nesting_error`).
+            ShapePlugin::ShapeGroup | ShapePlugin::Instance => return Err(internal(e, ty)),
         }
         .map_err(render_err(&e.loc))?
         .flip_normals(flip);

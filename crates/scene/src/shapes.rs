@@ -6,7 +6,7 @@
 //! nested groups or instances); an instance holds exactly one shape group, given inline or through
 //! `<ref>`; the materials are the group's shapes' own.
 
-use super::{Builder, render_err};
+use super::{Builder, ShapePlugin, render_err};
 use crate::error::{SceneError, Warning};
 use crate::params::{Params, plugin_type};
 use crate::xml::Elem;
@@ -19,6 +19,23 @@ pub(crate) fn nested(e: &Elem, message: &str) -> SceneError {
     SceneError::Structure {
         location: e.loc.clone(),
         message: message.to_string(),
+    }
+}
+
+/// Mitsuba's error for a `shapegroup` or an `instance` where a shape of a group is expected (top-level
+/// ones are built by `shape_group` and `instance` and never reach this).
+pub(crate) fn nesting_error(e: &Elem, ty: &str) -> Option<SceneError> {
+    match ShapePlugin::from_name(ty)? {
+        ShapePlugin::ShapeGroup => Some(nested(e, "Nested ShapeGroup is not permitted")),
+        ShapePlugin::Instance => Some(nested(e, "Nested instancing is not permitted")),
+        ShapePlugin::Sphere
+        | ShapePlugin::Rectangle
+        | ShapePlugin::Disk
+        | ShapePlugin::Cube
+        | ShapePlugin::Obj
+        | ShapePlugin::Ply
+        | ShapePlugin::Serialized
+        | ShapePlugin::Cylinder => None,
     }
 }
 

@@ -146,7 +146,8 @@ impl Geometry {
                 .sum::<usize>()
     }
 
-    /// Shape index and local primitive index of global primitive `prim`.
+    /// Shape index and local primitive index of global primitive `prim` (a shape's primitive; an
+    /// instance's hit reports the instance's id in `prim`, and the group shape's id in `shape`).
     #[inline]
     pub fn locate(&self, prim: u32) -> (usize, usize) {
         let s = self.prim_start.partition_point(|&start| start <= prim) - 1;
