@@ -29,6 +29,8 @@ use std::sync::Arc;
 mod bsdf_layered;
 #[path = "bsdf_rough.rs"]
 mod bsdf_rough;
+#[path = "shapes.rs"]
+mod shapes;
 
 /// An enum of the plugins of one kind that the loader builds, parsed from the `type` name, so that
 /// every match over them is exhaustive: a plugin added to the table and not here is an internal error
@@ -82,6 +84,9 @@ plugin_enum!(
         Obj = "obj",
         Ply = "ply",
         Serialized = "serialized",
+        Cylinder = "cylinder",
+        ShapeGroup = "shapegroup",
+        Instance = "instance",
     }
 );
 
@@ -137,6 +142,8 @@ pub(crate) struct Builder<'a> {
     default_material: Option<u32>,
     black_material: Option<u32>,
     image_cache: HashMap<(PathBuf, bool), Arc<Image>>,
+    /// Shape group id per `shapegroup` element (by address), so a group is built once.
+    group_cache: HashMap<usize, u32>,
     camera_seen: bool,
     integrator_seen: bool,
     settings: RenderSettings,
@@ -235,6 +242,7 @@ impl<'a> Builder<'a> {
             default_material: None,
             black_material: None,
             image_cache: HashMap::new(),
+            group_cache: HashMap::new(),
             camera_seen: false,
             integrator_seen: false,
             settings: RenderSettings {
@@ -1076,8 +1084,30 @@ impl<'a> Builder<'a> {
     }
 
     fn shape(&mut self, e: &'a Elem) -> Result<(), SceneError> {
+        // Groups and instances are built in `shapes.rs`.
+        match plugin_type(e)?.name {
+            "shapegroup" => return self.shape_group(e).map(|_| ()),
+            "instance" => return self.instance(e),
+            _ => {}
+        }
+        let (shape, material, radiance) = self.shape_parts(e)?;
+        match radiance {
+            None => self.b.shape(shape, material),
+            Some(r) => self.b.emitter(shape, material, r),
+        }
+        .map_err(render_err(&e.loc))?;
+        Ok(())
+    }
+
+    /// A shape (not a group or an instance, which are errors here: inside a group they would nest)
+    /// with its material and, if it emits, its radiance.
+    fn shape_parts(&mut self, e: &'a Elem) -> Result<(Shape, u32, Option<Color>), SceneError> {
         let spec = plugin_type(e)?;
         let ty = spec.name;
+        // Before any parameter is read (a group or an instance has none of a shape's).
+        if let Some(err) = shapes::nesting_error(e, ty) {
+            return Err(err);
+        }
         let p = self.params(e, spec)?;
         let to_world = p.transform("to_world")?;
         let flip = p.bool("flip_normals", false)?;
@@ -1096,6 +1126,9 @@ impl<'a> Builder<'a> {
             ShapePlugin::Obj => self.mesh(&p, MeshFormat::Obj, to_world)?,
             ShapePlugin::Ply => self.mesh(&p, MeshFormat::Ply, to_world)?,
             ShapePlugin::Serialized => self.mesh(&p, MeshFormat::Serialized, to_world)?,
+            ShapePlugin::Cylinder => self.cylinder(&p, to_world)?,
+            // Rejected above (`nesting_error`).
+            ShapePlugin::ShapeGroup | ShapePlugin::Instance => return Err(internal(e, ty)),
         }
         .map_err(render_err(&e.loc))?
         .flip_normals(flip);
@@ -1143,12 +1176,7 @@ impl<'a> Builder<'a> {
             }
         };
         p.finish(&mut self.warnings)?;
-        match radiance {
-            None => self.b.shape(shape, material),
-            Some(r) => self.b.emitter(shape, material, r),
-        }
-        .map_err(render_err(&e.loc))?;
-        Ok(())
+        Ok((shape, material, radiance))
     }
 
     fn area(&mut self, e: &'a Elem) -> Result<Color, SceneError> {
