@@ -4,7 +4,7 @@
 
 use crate::Color;
 use crate::accel::Geometry;
-use crate::bsdf::{Bsdf, Conductor, Roughness};
+use crate::bsdf::{Bsdf, Conductor, Principled, Roughness};
 use crate::camera::Camera;
 use crate::core::{Ray, SurfaceHit};
 use crate::error::RenderError;
@@ -348,7 +348,50 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
             check_texture("normalmap", &m.normalmap)?;
             validate_material(&m.nested)
         }
+        Bsdf::Principled(m) => validate_principled(m),
     }
+}
+
+/// `principled`: every texture finite and ≥ 0, η positive and finite, the sampling rates finite,
+/// ≥ 0 and not all 0.
+fn validate_principled(m: &Principled) -> Result<(), RenderError> {
+    for (what, t) in [
+        ("base_color", &m.base_color),
+        ("roughness", &m.roughness),
+        ("anisotropic", &m.anisotropic),
+        ("metallic", &m.metallic),
+        ("spec_trans", &m.spec_trans),
+        ("spec_tint", &m.spec_tint),
+        ("sheen", &m.sheen),
+        ("sheen_tint", &m.sheen_tint),
+        ("flatness", &m.flatness),
+        ("clearcoat", &m.clearcoat),
+        ("clearcoat_gloss", &m.clearcoat_gloss),
+    ] {
+        check_texture(what, t)?;
+    }
+    check_ior("eta", m.eta)?;
+    let rates = [
+        ("main_specular_sampling_rate", m.main_specular_sampling_rate),
+        ("clearcoat_sampling_rate", m.clearcoat_sampling_rate),
+        (
+            "diffuse_reflectance_sampling_rate",
+            m.diffuse_reflectance_sampling_rate,
+        ),
+    ];
+    for (what, r) in rates {
+        if !(r.is_finite() && r >= 0.0) {
+            return Err(RenderError::invalid(what, r, "finite and ≥ 0"));
+        }
+    }
+    if m.main_specular_sampling_rate <= 0.0 {
+        return Err(RenderError::invalid(
+            "main_specular_sampling_rate",
+            m.main_specular_sampling_rate,
+            "> 0 (the main specular lobe must be sampled)",
+        ));
+    }
+    Ok(())
 }
 
 /// A mixing weight or opacity: a texture with finite values in [0, 1] (Mitsuba clamps to that

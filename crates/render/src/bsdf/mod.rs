@@ -30,6 +30,9 @@
 //! glossy, so the path tracer samples them with MIS and the Whitted tracer evaluates them for direct
 //! light only. [`Plastic`] has a delta (coating) and a diffuse lobe.
 //!
+//! [`Principled`] (`principled.rs`) is Mitsuba's Disney BSDF: diffuse, sheen, clearcoat and GGX
+//! reflection and transmission lobes mixed by textured weights.
+//!
 //! `layered.rs` holds the BSDFs made of others: `null` (the null lobe, [`BsdfFlags::NULL`]),
 //! [`Mask`] (the nested BSDF or the null lobe, by a textured opacity) and [`Blend`] (two BSDFs mixed
 //! by a textured weight).
@@ -43,6 +46,7 @@ mod diffuse;
 mod layered;
 pub mod microfacet;
 mod plastic;
+mod principled;
 mod roughconductor;
 mod roughdielectric;
 mod roughplastic;
@@ -55,6 +59,7 @@ pub use diffuse::Diffuse;
 pub use layered::{Blend, Mask, NormalMap};
 pub use microfacet::{MicrofacetDistribution, MicrofacetType, Roughness};
 pub use plastic::{PLASTIC_EXT_IOR, PLASTIC_INT_IOR, Plastic, fresnel_diffuse_reflectance};
+pub use principled::{Principled, principled_eta_from_specular};
 pub use roughconductor::RoughConductor;
 pub use roughdielectric::RoughDielectric;
 pub use roughplastic::RoughPlastic;
@@ -351,6 +356,9 @@ pub enum Bsdf {
     Blend(Blend),
     /// Mitsuba's `normalmap`: the nested BSDF in a shading frame whose normal comes from a texture.
     NormalMap(NormalMap),
+    /// Mitsuba's `principled`: the Disney BSDF (diffuse, sheen, metallic and dielectric GGX
+    /// reflection and transmission, clearcoat), every weight textured.
+    Principled(Box<Principled>),
 }
 
 impl Bsdf {
@@ -374,6 +382,7 @@ impl Bsdf {
             Bsdf::Mask(m) => m.flags(),
             Bsdf::Blend(m) => m.flags(),
             Bsdf::NormalMap(m) => m.flags(),
+            Bsdf::Principled(m) => m.flags(),
         }
     }
 
@@ -396,6 +405,7 @@ impl Bsdf {
             Bsdf::Mask(m) => m.sample(ctx, h, u1, u2),
             Bsdf::Blend(m) => m.sample(ctx, h, u1, u2),
             Bsdf::NormalMap(m) => m.sample(ctx, h, u1, u2),
+            Bsdf::Principled(m) => m.sample(ctx, h, u1, u2),
         }
     }
 
@@ -414,6 +424,7 @@ impl Bsdf {
             Bsdf::Mask(m) => m.eval(ctx, h, wi),
             Bsdf::Blend(m) => m.eval(ctx, h, wi),
             Bsdf::NormalMap(m) => m.eval(ctx, h, wi),
+            Bsdf::Principled(m) => m.eval(ctx, h, wi),
         }
     }
 
@@ -432,6 +443,7 @@ impl Bsdf {
             Bsdf::Mask(m) => m.pdf(ctx, h, wi),
             Bsdf::Blend(m) => m.pdf(ctx, h, wi),
             Bsdf::NormalMap(m) => m.pdf(ctx, h, wi),
+            Bsdf::Principled(m) => m.pdf(ctx, h, wi),
         }
     }
 }
