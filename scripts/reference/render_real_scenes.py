@@ -32,6 +32,8 @@ SCENES = {
     "roughconductor_aniso_aluminium": (360, 270, 600, 450),
     "veach_mis_roughconductor": None,
     "sphere_grid_envmap": None,
+    "principled_textured_sphere": None,
+    "blendbsdf_gold_roughplastic": (360, 270, 600, 450),
 }
 
 

@@ -336,3 +336,103 @@ fn albedo_is_at_most_one() {
         }
     }
 }
+
+/// The configurations of `scripts/reference/principled_values.py`.
+fn mitsuba_config(name: &str) -> Principled {
+    let rgb = |r: f32, g: f32, b: f32| Texture::Constant(Color::new(r, g, b));
+    let mut p = Principled::new();
+    match name {
+        "plain" => {
+            p.base_color = rgb(0.2, 0.8, 0.1);
+            p.roughness = c(0.15);
+            p.eta = snell_render::bsdf::principled_eta_from_specular(0.7);
+        }
+        "metal_tint" => {
+            p.base_color = rgb(0.9, 0.5, 0.2);
+            p.roughness = c(0.3);
+            p.metallic = c(0.7);
+            p.spec_tint = c(0.4);
+        }
+        "glass" => {
+            p.base_color = rgb(0.9, 0.8, 0.6);
+            p.roughness = c(0.4);
+            p.spec_trans = c(1.0);
+            p.eta = 1.5;
+        }
+        "mixed" => {
+            p.base_color = rgb(0.3, 0.5, 0.7);
+            p.roughness = c(0.5);
+            p.metallic = c(0.2);
+            p.spec_trans = c(0.5);
+            p.has_anisotropic = true;
+            p.anisotropic = c(0.6);
+            p.clearcoat = c(0.8);
+            p.clearcoat_gloss = c(0.3);
+            p.sheen = c(0.7);
+            p.sheen_tint = c(0.5);
+            p.flatness = c(0.4);
+            p.spec_tint = c(0.2);
+            p.eta = snell_render::bsdf::principled_eta_from_specular(0.4);
+        }
+        "coat_sheen" => {
+            p.base_color = rgb(0.6, 0.2, 0.2);
+            p.roughness = c(0.7);
+            p.clearcoat = c(1.0);
+            p.clearcoat_gloss = c(0.9);
+            p.sheen = c(1.0);
+            p.sheen_tint = c(1.0);
+        }
+        other => panic!("unknown configuration {other}"),
+    }
+    p
+}
+
+/// eval and pdf agree with Mitsuba 3.9.1's own `principled` at 210 fixed direction pairs over five
+/// configurations (every lobe, both sides, reflection and transmission):
+/// `tests/references/principled_mitsuba_values.txt`, written by
+/// `scripts/reference/principled_values.py`. One deliberate difference: seen from inside without a
+/// transmitting lobe, Mitsuba's pdf still reports the main reflection's density although its
+/// `sample` returns nothing there (and its eval is 0); snell's pdf is 0, the density `sample` has.
+#[test]
+fn eval_and_pdf_match_mitsuba() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/references/principled_mitsuba_values.txt");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let ctx = BsdfContext::default();
+    let close = |a: f32, b: f32| (a - b).abs() <= 1e-4 * a.abs().max(b.abs()) + 1e-6;
+    let (mut compared, mut nonzero) = (0, 0);
+    let mut failures: Vec<String> = Vec::new();
+    for line in text.lines().filter(|l| !l.starts_with('#')) {
+        let f: Vec<&str> = line.split_whitespace().collect();
+        let v: Vec<f32> = f[1..].iter().map(|x| x.parse().unwrap()).collect();
+        let b = mitsuba_config(f[0]);
+        let inside_without_transmission = v[2] < 0.0
+            && b.flags() == (BsdfFlags::DIFFUSE_REFLECTION | BsdfFlags::GLOSSY_REFLECTION);
+        let bsdf = Bsdf::Principled(Box::new(b));
+        let (wo, wi) = (Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5]));
+        let want = Color::new(v[6], v[7], v[8]);
+        let h = hit(wo);
+        let got = bsdf.eval(&ctx, &h, wi);
+        let pdf = bsdf.pdf(&ctx, &h, wi);
+        if !(0..3).all(|ch| close(got[ch], want[ch])) {
+            failures.push(format!("{line}: eval {got}, Mitsuba {want}"));
+        }
+        let want_pdf = if inside_without_transmission {
+            0.0
+        } else {
+            v[9]
+        };
+        if !close(pdf, want_pdf) {
+            failures.push(format!("{line}: pdf {pdf}, Mitsuba {}", v[9]));
+        }
+        compared += 1;
+        if want.max_element() > 0.0 {
+            nonzero += 1;
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(
+        compared == 210 && nonzero > 100,
+        "{compared} compared, {nonzero} non-zero"
+    );
+}

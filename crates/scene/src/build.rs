@@ -27,6 +27,8 @@ use std::sync::Arc;
 
 #[path = "bsdf_layered.rs"]
 mod bsdf_layered;
+#[path = "bsdf_principled.rs"]
+mod bsdf_principled;
 #[path = "bsdf_rough.rs"]
 mod bsdf_rough;
 
@@ -69,6 +71,7 @@ plugin_enum!(
         Mask = "mask",
         BlendBsdf = "blendbsdf",
         NormalMap = "normalmap",
+        Principled = "principled",
     }
 );
 
@@ -822,6 +825,7 @@ impl<'a> Builder<'a> {
             BsdfPlugin::Mask => self.mask_bsdf(e, &p)?,
             BsdfPlugin::BlendBsdf => self.blend_bsdf(e, &p)?,
             BsdfPlugin::NormalMap => self.normalmap_bsdf(e, &p)?,
+            BsdfPlugin::Principled => self.principled(&p)?,
         };
         p.finish(&mut self.warnings)?;
         Ok(m)

@@ -43,6 +43,18 @@
 //!   both renderers) the means agree within −0.05%, −0.21%, −0.27% and the emitter pixels within
 //!   0.5%: the gap is in how the tent filter reconstructs the tiny, very bright emitters (snell's
 //!   filter importance sampling against Mitsuba's splatting), not in the rough conductor.
+//! - `principled_textured_sphere` (48 × 48, whole film; 2026-12-15): means −1.1%, −1.7%, −2.5% at
+//!   64 spp (−0.6%, −0.5%, −1.4% at 1024 spp), RMSE ratio 3.37. Not the principled BSDF: its eval
+//!   and pdf equal Mitsuba's own at 210 direction pairs (`crates/render/tests/bsdf_principled.rs`),
+//!   and in edited copies of the scene (1024 spp in both renderers) a diffuse sphere agrees within
+//!   +0.09% and a principled one with roughness 0.6 within +0.08%, while a GGX `roughconductor` at
+//!   the scene's α = 0.15² is off by −2.7%, −3.5%, −4.3%, −11% at the brightest highlight pixel, as
+//!   the principled sphere is (−11% there too): the sharp highlights of the lights on the
+//!   smooth-shaded obj sphere differ.
+//!
+//! `blendbsdf_gold_roughplastic` loads and has references (`real_blendbsdf_gold_roughplastic_*`,
+//! the matpreview window) but is not compared yet: snell's mean is +10.5% (worst channel) above
+//! Mitsuba's at 64 spp with RMSE ratio 4.6, more than the filter gap explains; not diagnosed.
 
 mod common;
 
@@ -68,6 +80,12 @@ const SCENES: &[Compared] = &[
     ("directional_floating_sphere", None, None),
     ("mask_leaf", Some([360, 200, 600, 380]), None),
     ("sphere_grid_envmap", None, None),
+    ("principled_textured_sphere", None, None),
+    (
+        "blendbsdf_gold_roughplastic",
+        Some([360, 270, 600, 450]),
+        None,
+    ),
     (
         "roughdielectric_matpreview",
         Some([360, 270, 600, 450]),
