@@ -1,5 +1,5 @@
 //! Cost of one BSDF sample plus one evaluation (what a path vertex with next-event estimation pays)
-//! for each microfacet BSDF against the smooth dielectric.
+//! for each microfacet BSDF and `principled` against the smooth dielectric.
 //!
 //! `cargo bench -p snell-render --bench bsdf`. Each iteration runs `sample` and `eval` (plus `pdf`
 //! for the smooth lobes, which MIS needs) on 1024 fixed (wo, u) inputs; the reported time divided
@@ -12,7 +12,7 @@ use glam::{Vec2, Vec3};
 use snell_render::Color;
 use snell_render::bsdf::{
     Bsdf, BsdfContext, Conductor, Dielectric, LocalHit, MicrofacetType, PLASTIC_EXT_IOR,
-    PLASTIC_INT_IOR, Plastic, RoughConductor, RoughDielectric, RoughPlastic, Roughness,
+    PLASTIC_INT_IOR, Plastic, Principled, RoughConductor, RoughDielectric, RoughPlastic, Roughness,
 };
 use snell_render::sampling::Pcg32;
 use snell_render::showcase::{GOLD_ETA, GOLD_K};
@@ -100,7 +100,32 @@ fn bsdfs() -> Vec<(&'static str, Bsdf)> {
                 diffuse(),
             )),
         ),
+        (
+            "principled_default",
+            Bsdf::Principled(Box::new(Principled::new())),
+        ),
+        (
+            "principled_all_lobes",
+            Bsdf::Principled(Box::new(all_lobes())),
+        ),
     ]
+}
+
+/// A principled BSDF with every lobe on (α = 0.3 for the main lobes, as the others here).
+fn all_lobes() -> Principled {
+    let c = |v: f32| Texture::Constant(Color::splat(v));
+    let mut p = Principled::new();
+    p.base_color = Texture::Constant(Color::new(0.6, 0.3, 0.1));
+    p.roughness = c(0.3f32.sqrt());
+    p.metallic = c(0.3);
+    p.spec_trans = c(0.5);
+    p.spec_tint = c(0.3);
+    p.sheen = c(0.5);
+    p.sheen_tint = c(0.5);
+    p.flatness = c(0.3);
+    p.clearcoat = c(0.8);
+    p.clearcoat_gloss = c(0.5);
+    p
 }
 
 fn bench(c: &mut Criterion) {

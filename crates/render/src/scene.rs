@@ -245,7 +245,7 @@ fn validate_conductor(c: &Conductor) -> Result<(), RenderError> {
             ));
         }
     }
-    check_color("specular_reflectance", c.specular_reflectance)
+    check_texture("specular_reflectance", &c.specular_reflectance)
 }
 
 /// Roughness: finite and ≥ 0 (values below `MIN_ALPHA` are raised to it, as Mitsuba).
@@ -299,8 +299,8 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
         Bsdf::Dielectric(d) => {
             check_ior("int_ior", d.int_ior)?;
             check_ior("ext_ior", d.ext_ior)?;
-            check_color("specular_reflectance", d.specular_reflectance)?;
-            check_color("specular_transmittance", d.specular_transmittance)
+            check_texture("specular_reflectance", &d.specular_reflectance)?;
+            check_texture("specular_transmittance", &d.specular_transmittance)
         }
         Bsdf::ThinDielectric(d) => {
             check_ior("int_ior", d.int_ior)?;
@@ -317,14 +317,14 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
         Bsdf::RoughDielectric(d) => {
             check_distinct_iors(d.int_ior, d.ext_ior)?;
             validate_roughness(&d.roughness)?;
-            check_color("specular_reflectance", d.specular_reflectance)?;
-            check_color("specular_transmittance", d.specular_transmittance)
+            check_texture("specular_reflectance", &d.specular_reflectance)?;
+            check_texture("specular_transmittance", &d.specular_transmittance)
         }
         Bsdf::Plastic(p) => {
             check_ior("int_ior", p.int_ior())?;
             check_ior("ext_ior", p.ext_ior())?;
             check_texture("diffuse_reflectance", p.diffuse_reflectance())?;
-            check_color("specular_reflectance", p.specular_reflectance())
+            check_texture("specular_reflectance", p.specular_reflectance())
         }
         Bsdf::RoughPlastic(p) => {
             check_distinct_iors(p.int_ior(), p.ext_ior())?;
@@ -332,7 +332,7 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
                 return Err(RenderError::invalid("alpha", p.alpha(), "finite and ≥ 0"));
             }
             check_texture("diffuse_reflectance", p.diffuse_reflectance())?;
-            check_color("specular_reflectance", p.specular_reflectance())
+            check_texture("specular_reflectance", p.specular_reflectance())
         }
         Bsdf::Null => Ok(()),
         Bsdf::Mask(m) => {

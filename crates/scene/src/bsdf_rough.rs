@@ -22,10 +22,9 @@ const DEFAULT_ALPHA: f32 = 0.1;
 /// The accepted `distribution` names.
 const DISTRIBUTIONS: [&str; 2] = ["beckmann", "ggx"];
 
-/// A conductor's complex index and tint: `material` (default `none`, a perfect mirror) or `eta` and
-/// `k`, and `specular_reflectance`; as `conductor` and `roughconductor` read them.
-pub(super) fn conductor(p: &Params, e: &Elem) -> Result<Conductor, SceneError> {
-    let tint = p.color("specular_reflectance", Color::ONE, Role::Reflectance)?;
+/// A conductor's complex index: `material` (default `none`, a perfect mirror) or `eta` and `k`; as
+/// `conductor` and `roughconductor` read them (the tint is [`Builder::conductor`]'s).
+fn conductor_index(p: &Params, e: &Elem) -> Result<Conductor, SceneError> {
     let eta = constant_opt(p, "eta")?;
     let k = constant_opt(p, "k")?;
     let material = p.string_opt("material")?;
@@ -64,7 +63,7 @@ pub(super) fn conductor(p: &Params, e: &Elem) -> Result<Conductor, SceneError> {
     };
     Ok(Conductor {
         index,
-        specular_reflectance: tint,
+        specular_reflectance: Texture::Constant(Color::ONE),
     })
 }
 
@@ -129,6 +128,13 @@ fn roughness_names(p: &Params) -> Result<Option<(&'static str, &'static str)>, S
 }
 
 impl<'a> Builder<'a> {
+    /// A conductor's index and its `specular_reflectance` (1; a colour or a texture).
+    pub(super) fn conductor(&mut self, p: &Params<'a>, e: &Elem) -> Result<Conductor, SceneError> {
+        let mut c = conductor_index(p, e)?;
+        c.specular_reflectance = self.texture_param(p, "specular_reflectance", Color::ONE)?;
+        Ok(c)
+    }
+
     /// A float parameter that Mitsuba reads as a texture (`alpha`, `alpha_u`, `alpha_v`): a
     /// `<float>` (finite, ≥ 0), or a nested or referenced `<texture>` read as its luminance.
     fn float_texture(&mut self, p: &Params<'a>, name: &'static str) -> Result<Texture, SceneError> {
@@ -177,7 +183,7 @@ impl<'a> Builder<'a> {
         p: &Params<'a>,
         e: &'a Elem,
     ) -> Result<Bsdf, SceneError> {
-        let c = conductor(p, e)?;
+        let c = self.conductor(p, e)?;
         let d = distribution(p)?;
         let r = self.roughness(p)?;
         let visible = p.bool("sample_visible", true)?;
@@ -196,9 +202,8 @@ impl<'a> Builder<'a> {
         let mut m = RoughDielectric::new(int_ior, ext_ior, d, r)
             .with_fresnel(fresnel(p)?)
             .with_sample_visible(p.bool("sample_visible", true)?);
-        m.specular_reflectance = p.color("specular_reflectance", Color::ONE, Role::Reflectance)?;
-        m.specular_transmittance =
-            p.color("specular_transmittance", Color::ONE, Role::Reflectance)?;
+        m.specular_reflectance = self.texture_param(p, "specular_reflectance", Color::ONE)?;
+        m.specular_transmittance = self.texture_param(p, "specular_transmittance", Color::ONE)?;
         Ok(Bsdf::RoughDielectric(m))
     }
 
@@ -207,7 +212,7 @@ impl<'a> Builder<'a> {
         let int_ior = ior(p, "int_ior", "polypropylene")?;
         let ext_ior = ior(p, "ext_ior", "air")?;
         let diffuse = self.texture_param(p, "diffuse_reflectance", Color::splat(0.5))?;
-        let specular = p.color("specular_reflectance", Color::ONE, Role::Reflectance)?;
+        let specular = self.texture_param(p, "specular_reflectance", Color::ONE)?;
         Ok(Bsdf::Plastic(
             Plastic::new(int_ior, ext_ior, diffuse)
                 .with_specular_reflectance(specular)
@@ -250,7 +255,7 @@ impl<'a> Builder<'a> {
             }
         };
         let diffuse = self.texture_param(p, "diffuse_reflectance", Color::splat(0.5))?;
-        let specular = p.color("specular_reflectance", Color::ONE, Role::Reflectance)?;
+        let specular = self.texture_param(p, "specular_reflectance", Color::ONE)?;
         Ok(Bsdf::RoughPlastic(
             RoughPlastic::new(int_ior, ext_ior, d, alpha, diffuse)
                 .with_specular_reflectance(specular)

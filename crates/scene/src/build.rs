@@ -745,15 +745,15 @@ impl<'a> Builder<'a> {
                     int_ior: ior(&p, "int_ior", "bk7")?,
                     ext_ior: ior(&p, "ext_ior", "air")?,
                     fresnel: fresnel(&p)?,
-                    specular_reflectance: p.color(
+                    specular_reflectance: self.texture_param(
+                        &p,
                         "specular_reflectance",
                         Color::ONE,
-                        Role::Reflectance,
                     )?,
-                    specular_transmittance: p.color(
+                    specular_transmittance: self.texture_param(
+                        &p,
                         "specular_transmittance",
                         Color::ONE,
-                        Role::Reflectance,
                     )?,
                 };
                 Bsdf::Dielectric(d)
@@ -781,7 +781,7 @@ impl<'a> Builder<'a> {
                 }
                 Bsdf::ThinDielectric(d)
             }
-            BsdfPlugin::Conductor => Bsdf::Conductor(bsdf_rough::conductor(&p, e)?),
+            BsdfPlugin::Conductor => Bsdf::Conductor(self.conductor(&p, e)?),
             BsdfPlugin::RoughConductor => self.rough_conductor(&p, e)?,
             BsdfPlugin::RoughDielectric => self.rough_dielectric(&p)?,
             BsdfPlugin::Plastic => self.plastic(&p)?,

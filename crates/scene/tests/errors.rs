@@ -498,13 +498,8 @@ fn microfacet_bsdfs_reject_bad_values_with_their_place() {
 }
 
 #[test]
-fn constant_only_tints_are_not_supported_yet_and_name_the_parameter() {
+fn constant_only_indices_are_not_supported_yet_and_name_the_parameter() {
     for (plugin, param) in [
-        ("roughconductor", "specular_reflectance"),
-        ("roughdielectric", "specular_reflectance"),
-        ("roughdielectric", "specular_transmittance"),
-        ("plastic", "specular_reflectance"),
-        ("roughplastic", "specular_reflectance"),
         ("roughconductor", "eta"),
         ("roughconductor", "k"),
         ("conductor", "eta"),

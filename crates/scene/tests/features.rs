@@ -172,7 +172,7 @@ fn named_media_and_metals() {
             && close(k, Vec3::new(3.983, 2.38556, 1.60336))
     );
     // Gold reflects red more than blue at normal incidence.
-    let r = c.reflectance(1.0);
+    let r = c.reflectance(1.0, glam::Vec2::ZERO);
     assert!(r.x > 0.9 && r.z < 0.5, "{r}");
     let s = load(
         r#"<shape type="sphere"><bsdf type="twosided"><bsdf type="conductor"/></bsdf></shape>"#,
@@ -351,7 +351,10 @@ fn microfacet_bsdfs_take_mitsubas_names_and_defaults() {
     assert_eq!(c.roughness.constant(), Some((0.05, 0.3)));
     assert!(!c.sample_visible);
     assert!(c.conductor.index.is_some());
-    assert_eq!(c.conductor.specular_reflectance, Vec3::splat(0.5));
+    assert_eq!(
+        c.conductor.specular_reflectance.eval(glam::Vec2::ZERO),
+        Vec3::splat(0.5)
+    );
     // A textured α.
     let s = load(
         r#"<shape type="sphere"><bsdf type="roughconductor"><texture name="alpha" type="checkerboard"><float name="color0" value="0.3"/><float name="color1" value="0.05"/></texture></bsdf></shape>"#,
@@ -382,4 +385,52 @@ fn microfacet_bsdfs_take_mitsubas_names_and_defaults() {
         p.diffuse_reflectance(),
         Texture::Checkerboard { .. }
     ));
+}
+
+/// `specular_reflectance` and `specular_transmittance` take textures where Mitsuba does
+/// (conductor, roughconductor, dielectric, roughdielectric, plastic, roughplastic): the loaded tint
+/// is the checkerboard, read at the hit's uv.
+#[test]
+fn specular_tints_take_textures() {
+    let checker = |name: &str| {
+        format!(
+            r#"<texture name="{name}" type="checkerboard"><rgb name="color0" value="0.9, 0.5, 0.1"/><rgb name="color1" value="0.2"/></texture>"#
+        )
+    };
+    let (a, b) = (Vec3::new(0.9, 0.5, 0.1), Vec3::splat(0.2));
+    let at = |t: &snell_render::texture::Texture| {
+        (
+            t.eval(glam::Vec2::new(0.25, 0.25)),
+            t.eval(glam::Vec2::new(0.75, 0.25)),
+        )
+    };
+    for plugin in [
+        "conductor",
+        "roughconductor",
+        "dielectric",
+        "roughdielectric",
+        "plastic",
+        "roughplastic",
+    ] {
+        let mut params = checker("specular_reflectance");
+        if plugin.contains("dielectric") {
+            params += &checker("specular_transmittance");
+        }
+        let s = load(&format!(
+            r#"<shape type="sphere"><bsdf type="{plugin}">{params}</bsdf></shape>"#
+        ));
+        let m = first_material(&s);
+        let tints: Vec<&snell_render::texture::Texture> = match &m {
+            Bsdf::Conductor(c) => vec![&c.specular_reflectance],
+            Bsdf::RoughConductor(c) => vec![&c.conductor.specular_reflectance],
+            Bsdf::Dielectric(d) => vec![&d.specular_reflectance, &d.specular_transmittance],
+            Bsdf::RoughDielectric(d) => vec![&d.specular_reflectance, &d.specular_transmittance],
+            Bsdf::Plastic(p) => vec![p.specular_reflectance()],
+            Bsdf::RoughPlastic(p) => vec![p.specular_reflectance()],
+            other => panic!("{plugin}: {other:?}"),
+        };
+        for t in tints {
+            assert_eq!(at(t), (a, b), "{plugin}");
+        }
+    }
 }

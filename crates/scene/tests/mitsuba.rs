@@ -31,6 +31,7 @@ const SCENES: &[&str] = &[
     "rough_glass_of_water",
     "rough_metals",
     "plastics",
+    "principled",
 ];
 
 fn root() -> PathBuf {

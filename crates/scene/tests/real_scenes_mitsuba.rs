@@ -53,9 +53,18 @@
 //!   smooth-shaded obj sphere differ.
 //!
 //! `blendbsdf_gold_roughplastic` loads and has references (`real_blendbsdf_gold_roughplastic_*`,
-//! the matpreview window) but is not compared yet: snell's mean is +10.5% (worst channel) above
-//! Mitsuba's at 64 spp with RMSE ratio 4.6, more than the filter gap explains; not diagnosed.
-
+//! the matpreview window) but is not compared: snell's mean is +10.5% (worst channel) above
+//! Mitsuba's at 64 spp, RMSE ratio 4.6. Diagnosed (2026-12-15, edited copies, the window at 256 spp
+//! in both renderers): with a constant `weight` of 0 (the roughplastic alone) the means agree
+//! within 0.002%, with 1 (the gold conductor alone) within 0.12%, and snell's bitmap weight equals
+//! Mitsuba's (mean 0.2614 against 0.2611, the same values at sample points); with weight 0.5 snell
+//! is +41% above Mitsuba, at the average of the two. Mitsuba 3.9.1's `blendbsdf` itself is not that
+//! average when one side is a delta lobe: sampled through `mi.BSDF.sample` at 40° (20 000 samples),
+//! its mean weight is 0.257 against 0.040 for the roughplastic and 0.966 for the conductor, and a
+//! conductor sample carries weight 0.5·F instead of F (the blend weight applied, the choice
+//! probability not divided out), so its delta share counts w² instead of w. Agreeing with Mitsuba
+//! here means copying that behaviour into `Blend`; not done.
+//!
 mod common;
 
 use snell_render::core::image::{Image, image_stats, rmse};

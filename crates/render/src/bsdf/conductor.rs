@@ -3,7 +3,8 @@
 
 use super::{BsdfContext, BsdfFlags, BsdfSample, LocalHit};
 use crate::Color;
-use glam::Vec3;
+use crate::texture::Texture;
+use glam::{Vec2, Vec3};
 use snell_optics::{Interface, conductor_reflectance};
 
 /// A smooth conductor.
@@ -11,8 +12,9 @@ use snell_optics::{Interface, conductor_reflectance};
 pub struct Conductor {
     /// The complex index (η, κ) per channel; `None` is a perfect mirror (R = 1, Mitsuba's `none`).
     pub index: Option<(Color, Color)>,
-    /// A tint multiplied into the reflectance (Mitsuba's `specular_reflectance`, default 1).
-    pub specular_reflectance: Color,
+    /// A tint multiplied into the reflectance (Mitsuba's `specular_reflectance`, default 1; a
+    /// texture).
+    pub specular_reflectance: Texture,
 }
 
 impl Conductor {
@@ -20,7 +22,7 @@ impl Conductor {
     pub fn mirror() -> Self {
         Conductor {
             index: None,
-            specular_reflectance: Color::ONE,
+            specular_reflectance: Texture::Constant(Color::ONE),
         }
     }
 
@@ -28,13 +30,13 @@ impl Conductor {
     pub fn metal(eta: Color, k: Color) -> Self {
         Conductor {
             index: Some((eta, k)),
-            specular_reflectance: Color::ONE,
+            specular_reflectance: Texture::Constant(Color::ONE),
         }
     }
 
-    /// Reflectance per channel at cos θi.
+    /// Reflectance per channel at cos θi, tinted by `specular_reflectance` at `uv`.
     #[inline]
-    pub fn reflectance(&self, cos_theta_i: f32) -> Color {
+    pub fn reflectance(&self, cos_theta_i: f32, uv: Vec2) -> Color {
         let r = match self.index {
             None => Color::ONE,
             Some((eta, k)) => Color::new(
@@ -43,7 +45,7 @@ impl Conductor {
                 conductor_reflectance(cos_theta_i, 1.0, eta.z, k.z),
             ),
         };
-        r * self.specular_reflectance
+        r * self.specular_reflectance.eval(uv)
     }
 
     /// The mirror direction and its weight, or `None` seen from the back or when the context excludes
@@ -59,7 +61,7 @@ impl Conductor {
         let wi = it.reflect(d, Vec3::Z);
         (wi.dot(h.ng) > 0.0).then(|| BsdfSample {
             wi,
-            weight: self.reflectance(it.cos_theta_i),
+            weight: self.reflectance(it.cos_theta_i, h.uv),
             pdf: 1.0,
             lobe: BsdfFlags::DELTA_REFLECTION,
             eta: 1.0,

@@ -3,6 +3,7 @@
 
 use super::{BsdfContext, BsdfFlags, BsdfSample, DeltaChoice, LocalHit, TransportMode};
 use crate::Color;
+use crate::texture::Texture;
 use glam::Vec3;
 use snell_optics::{FresnelModel, Interface, orient};
 
@@ -16,9 +17,9 @@ pub struct Dielectric {
     /// Which reflectance decides between reflection and refraction.
     pub fresnel: FresnelModel,
     /// Tint of reflected light (Mitsuba's `specular_reflectance`, default 1; not physical unless 1).
-    pub specular_reflectance: Color,
+    pub specular_reflectance: Texture,
     /// Tint of transmitted light (Mitsuba's `specular_transmittance`, default 1).
-    pub specular_transmittance: Color,
+    pub specular_transmittance: Texture,
 }
 
 /// The oriented interface at a hit: shading normal on the ray's side and the interface value.
@@ -34,8 +35,8 @@ impl Dielectric {
             int_ior,
             ext_ior,
             fresnel: FresnelModel::Exact,
-            specular_reflectance: Color::ONE,
-            specular_transmittance: Color::ONE,
+            specular_reflectance: Texture::Constant(Color::ONE),
+            specular_transmittance: Texture::Constant(Color::ONE),
         }
     }
 
@@ -91,7 +92,7 @@ impl Dielectric {
         let s = if c.reflect {
             BsdfSample {
                 wi: it.reflect(d, n),
-                weight: self.specular_reflectance * c.fresnel,
+                weight: self.specular_reflectance.eval(h.uv) * c.fresnel,
                 pdf: c.pdf,
                 lobe: BsdfFlags::DELTA_REFLECTION,
                 eta: 1.0,
@@ -105,7 +106,7 @@ impl Dielectric {
             };
             BsdfSample {
                 wi: it.refract(d, n)?,
-                weight: self.specular_transmittance * (scale * c.fresnel),
+                weight: self.specular_transmittance.eval(h.uv) * (scale * c.fresnel),
                 pdf: c.pdf,
                 lobe: BsdfFlags::DELTA_TRANSMISSION,
                 eta: 1.0 / it.eta,

@@ -23,7 +23,7 @@ pub struct Plastic {
     int_ior: f32,
     ext_ior: f32,
     diffuse_reflectance: Texture,
-    specular_reflectance: Color,
+    specular_reflectance: Texture,
     nonlinear: bool,
     /// mean(specular) / (mean(diffuse) + mean(specular)), steering the lobe choice as Mitsuba.
     specular_sampling_weight: f32,
@@ -43,8 +43,8 @@ pub fn fresnel_diffuse_reflectance(eta: f32) -> f32 {
 }
 
 /// mean(s) / (mean(d) + mean(s)), 0.5 when both are black.
-pub(super) fn sampling_weight(diffuse: &Texture, specular: Color) -> f32 {
-    let s = (specular.x + specular.y + specular.z) / 3.0;
+pub(super) fn sampling_weight(diffuse: &Texture, specular: &Texture) -> f32 {
+    let s = specular.mean();
     let d = diffuse.mean();
     if s + d > 0.0 { s / (s + d) } else { 0.5 }
 }
@@ -53,21 +53,22 @@ impl Plastic {
     /// A plastic with diffuse base `diffuse_reflectance` under a coating of index `int_ior` in a
     /// medium `ext_ior`; specular tint 1, linear (Mitsuba's defaults).
     pub fn new(int_ior: f32, ext_ior: f32, diffuse_reflectance: Texture) -> Self {
-        let specular_sampling_weight = sampling_weight(&diffuse_reflectance, Color::ONE);
+        let specular_sampling_weight =
+            sampling_weight(&diffuse_reflectance, &Texture::Constant(Color::ONE));
         Plastic {
             int_ior,
             ext_ior,
             diffuse_reflectance,
-            specular_reflectance: Color::ONE,
+            specular_reflectance: Texture::Constant(Color::ONE),
             nonlinear: false,
             specular_sampling_weight,
         }
     }
 
     /// The same with a specular tint (not physical unless 1).
-    pub fn with_specular_reflectance(mut self, c: Color) -> Self {
+    pub fn with_specular_reflectance(mut self, c: Texture) -> Self {
+        self.specular_sampling_weight = sampling_weight(&self.diffuse_reflectance, &c);
         self.specular_reflectance = c;
-        self.specular_sampling_weight = sampling_weight(&self.diffuse_reflectance, c);
         self
     }
 
@@ -90,8 +91,8 @@ impl Plastic {
         &self.diffuse_reflectance
     }
     /// The specular tint.
-    pub fn specular_reflectance(&self) -> Color {
-        self.specular_reflectance
+    pub fn specular_reflectance(&self) -> &Texture {
+        &self.specular_reflectance
     }
     /// Whether internal scattering shifts colours (`nonlinear`).
     pub fn nonlinear(&self) -> bool {
@@ -158,7 +159,7 @@ impl Plastic {
             // The coating's mirror (13) about the shading normal.
             let it = Interface::from_directions(-h.wo, Vec3::Z, 1.0, 1.0);
             let wi = it.reflect(-h.wo, Vec3::Z);
-            let weight = finite_or_zero(self.specular_reflectance * (f_o / p_s));
+            let weight = finite_or_zero(self.specular_reflectance.eval(h.uv) * (f_o / p_s));
             (wi.dot(h.ng) > 0.0 && weight.max_element() > 0.0).then_some(BsdfSample {
                 wi,
                 weight,

@@ -10,6 +10,7 @@
 use super::microfacet::{MicrofacetDistribution, MicrofacetType, Roughness};
 use super::{BsdfContext, BsdfFlags, BsdfSample, LocalHit, TransportMode, finite_or_zero};
 use crate::Color;
+use crate::texture::Texture;
 use glam::{Vec2, Vec3};
 use snell_optics::{FresnelModel, Interface};
 
@@ -29,9 +30,9 @@ pub struct RoughDielectric {
     /// Sample the visible normals (Mitsuba's `sample_visible`, default true).
     pub sample_visible: bool,
     /// Tint of reflected light (default 1).
-    pub specular_reflectance: Color,
+    pub specular_reflectance: Texture,
     /// Tint of transmitted light (default 1).
-    pub specular_transmittance: Color,
+    pub specular_transmittance: Texture,
 }
 
 /// The hit seen from the ray's side: directions mirrored through the tangent plane when the ray
@@ -59,8 +60,8 @@ impl RoughDielectric {
             distribution,
             roughness,
             sample_visible: true,
-            specular_reflectance: Color::ONE,
-            specular_transmittance: Color::ONE,
+            specular_reflectance: Texture::Constant(Color::ONE),
+            specular_transmittance: Texture::Constant(Color::ONE),
         }
     }
 
@@ -193,7 +194,13 @@ impl RoughDielectric {
             if wi.z <= 0.0 {
                 return None;
             }
-            (wi, 1.0 / (4.0 * cos_m), self.specular_reflectance, 1.0, 1.0)
+            (
+                wi,
+                1.0 / (4.0 * cos_m),
+                self.specular_reflectance.eval(h.uv),
+                1.0,
+                1.0,
+            )
         } else {
             let wi = it.refract(-wo, m)?; // (22) about m; TIR per facet gives None
             if wi.z >= 0.0 {
@@ -204,7 +211,7 @@ impl RoughDielectric {
             (
                 wi,
                 jac,
-                self.specular_transmittance,
+                self.specular_transmittance.eval(h.uv),
                 Self::scale(ctx, &side),
                 1.0 / it.eta,
             )
@@ -262,14 +269,14 @@ impl RoughDielectric {
         let dm = d.d(m);
         if reflect {
             // (20): F D G / (4 |cos θo| |cos θi|), times |cos θi|.
-            finite_or_zero(self.specular_reflectance * (f * dm * g / (4.0 * wo.z)))
+            finite_or_zero(self.specular_reflectance.eval(h.uv) * (f * dm * g / (4.0 * wo.z)))
         } else {
             let (om, im) = (wo.dot(m), wl.dot(m));
             let denom = side.eta1 * om + side.eta2 * im;
             // (21) with ηo = η2 (the side of wi), times |cos θi|.
             let v =
                 om * im.abs() * side.eta2 * side.eta2 * (1.0 - f) * dm * g / (wo.z * denom * denom);
-            finite_or_zero(self.specular_transmittance * (v * Self::scale(ctx, &side)))
+            finite_or_zero(self.specular_transmittance.eval(h.uv) * (v * Self::scale(ctx, &side)))
         }
     }
 

@@ -30,7 +30,7 @@ pub struct RoughPlastic {
     alpha: f32,
     sample_visible: bool,
     diffuse_reflectance: Texture,
-    specular_reflectance: Color,
+    specular_reflectance: Texture,
     nonlinear: bool,
     specular_sampling_weight: f32,
     /// 1 − R_rough(cos θ) seen from outside, at cos θ = i/63.
@@ -102,9 +102,12 @@ impl RoughPlastic {
             distribution,
             alpha,
             sample_visible: true,
-            specular_sampling_weight: sampling_weight(&diffuse_reflectance, Color::ONE),
+            specular_sampling_weight: sampling_weight(
+                &diffuse_reflectance,
+                &Texture::Constant(Color::ONE),
+            ),
             diffuse_reflectance,
-            specular_reflectance: Color::ONE,
+            specular_reflectance: Texture::Constant(Color::ONE),
             nonlinear: false,
             external_transmittance: [1.0; TABLE],
             internal_reflectance: 0.0,
@@ -138,9 +141,9 @@ impl RoughPlastic {
     }
 
     /// The same with a specular tint.
-    pub fn with_specular_reflectance(mut self, c: Color) -> Self {
+    pub fn with_specular_reflectance(mut self, c: Texture) -> Self {
+        self.specular_sampling_weight = sampling_weight(&self.diffuse_reflectance, &c);
         self.specular_reflectance = c;
-        self.specular_sampling_weight = sampling_weight(&self.diffuse_reflectance, c);
         self
     }
 
@@ -173,8 +176,8 @@ impl RoughPlastic {
         &self.diffuse_reflectance
     }
     /// The specular tint.
-    pub fn specular_reflectance(&self) -> Color {
-        self.specular_reflectance
+    pub fn specular_reflectance(&self) -> &Texture {
+        &self.specular_reflectance
     }
     /// The coating's diffuse reflectance seen from inside (the precomputed F_dr).
     pub fn internal_reflectance(&self) -> f32 {
@@ -263,7 +266,8 @@ impl RoughPlastic {
             let d = self.distribution();
             let m = (wo + wi).normalize();
             let f = Interface::from_directions(-wo, m, self.ext_ior, self.int_ior).reflectance();
-            r += self.specular_reflectance * (f * d.d(m) * d.g(wo, wi, m) / (4.0 * wo.z));
+            r +=
+                self.specular_reflectance.eval(h.uv) * (f * d.d(m) * d.g(wo, wi, m) / (4.0 * wo.z));
         }
         if ctx.allows(BsdfFlags::DIFFUSE_REFLECTION) {
             let rho = self.diffuse_reflectance.eval(h.uv);
