@@ -331,10 +331,9 @@ pub static PLUGINS: &[Plugin] = &[
         &[r("material"), r("eta"), r("k"), r("specular_reflectance")],
     ),
     partly(Bsdf, "twosided", "a different bsdf on each side", &[]),
-    partly(
+    yes(
         Bsdf,
         "roughdielectric",
-        "textured specular_reflectance and specular_transmittance",
         &[
             r("int_ior"),
             r("ext_ior"),
@@ -351,7 +350,7 @@ pub static PLUGINS: &[Plugin] = &[
     partly(
         Bsdf,
         "roughconductor",
-        "textured eta, k and specular_reflectance",
+        "textured eta and k",
         &[
             r("distribution"),
             r("alpha"),
@@ -364,10 +363,9 @@ pub static PLUGINS: &[Plugin] = &[
             r("specular_reflectance"),
         ],
     ),
-    partly(
+    yes(
         Bsdf,
         "plastic",
-        "a textured specular_reflectance",
         &[
             r("int_ior"),
             r("ext_ior"),
@@ -376,10 +374,9 @@ pub static PLUGINS: &[Plugin] = &[
             r("nonlinear"),
         ],
     ),
-    partly(
+    yes(
         Bsdf,
         "roughplastic",
-        "a textured specular_reflectance",
         &[
             r("int_ior"),
             r("ext_ior"),
