@@ -33,6 +33,8 @@ SCENES = {
     "veach_mis_roughconductor": None,
     "sphere_grid_envmap": None,
     "instancing_shapegroup": None,
+    "principled_textured_sphere": None,
+    "blendbsdf_gold_roughplastic": (360, 270, 600, 450),
 }
 
 

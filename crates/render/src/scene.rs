@@ -4,7 +4,7 @@
 
 use crate::Color;
 use crate::accel::{Geometry, Instance, ShapeGroup};
-use crate::bsdf::{Bsdf, Conductor, Roughness};
+use crate::bsdf::{Bsdf, Conductor, Principled, Roughness};
 use crate::camera::Camera;
 use crate::core::{Ray, SurfaceHit};
 use crate::error::RenderError;
@@ -296,7 +296,7 @@ fn validate_conductor(c: &Conductor) -> Result<(), RenderError> {
             ));
         }
     }
-    check_color("specular_reflectance", c.specular_reflectance)
+    check_texture("specular_reflectance", &c.specular_reflectance)
 }
 
 /// Roughness: finite and ≥ 0 (values below `MIN_ALPHA` are raised to it, as Mitsuba).
@@ -350,8 +350,8 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
         Bsdf::Dielectric(d) => {
             check_ior("int_ior", d.int_ior)?;
             check_ior("ext_ior", d.ext_ior)?;
-            check_color("specular_reflectance", d.specular_reflectance)?;
-            check_color("specular_transmittance", d.specular_transmittance)
+            check_texture("specular_reflectance", &d.specular_reflectance)?;
+            check_texture("specular_transmittance", &d.specular_transmittance)
         }
         Bsdf::ThinDielectric(d) => {
             check_ior("int_ior", d.int_ior)?;
@@ -368,14 +368,14 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
         Bsdf::RoughDielectric(d) => {
             check_distinct_iors(d.int_ior, d.ext_ior)?;
             validate_roughness(&d.roughness)?;
-            check_color("specular_reflectance", d.specular_reflectance)?;
-            check_color("specular_transmittance", d.specular_transmittance)
+            check_texture("specular_reflectance", &d.specular_reflectance)?;
+            check_texture("specular_transmittance", &d.specular_transmittance)
         }
         Bsdf::Plastic(p) => {
             check_ior("int_ior", p.int_ior())?;
             check_ior("ext_ior", p.ext_ior())?;
             check_texture("diffuse_reflectance", p.diffuse_reflectance())?;
-            check_color("specular_reflectance", p.specular_reflectance())
+            check_texture("specular_reflectance", p.specular_reflectance())
         }
         Bsdf::RoughPlastic(p) => {
             check_distinct_iors(p.int_ior(), p.ext_ior())?;
@@ -383,7 +383,7 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
                 return Err(RenderError::invalid("alpha", p.alpha(), "finite and ≥ 0"));
             }
             check_texture("diffuse_reflectance", p.diffuse_reflectance())?;
-            check_color("specular_reflectance", p.specular_reflectance())
+            check_texture("specular_reflectance", p.specular_reflectance())
         }
         Bsdf::Null => Ok(()),
         Bsdf::Mask(m) => {
@@ -399,7 +399,50 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
             check_texture("normalmap", &m.normalmap)?;
             validate_material(&m.nested)
         }
+        Bsdf::Principled(m) => validate_principled(m),
     }
+}
+
+/// `principled`: every texture finite and ≥ 0, η positive and finite, the sampling rates finite,
+/// ≥ 0 and not all 0.
+fn validate_principled(m: &Principled) -> Result<(), RenderError> {
+    for (what, t) in [
+        ("base_color", &m.base_color),
+        ("roughness", &m.roughness),
+        ("anisotropic", &m.anisotropic),
+        ("metallic", &m.metallic),
+        ("spec_trans", &m.spec_trans),
+        ("spec_tint", &m.spec_tint),
+        ("sheen", &m.sheen),
+        ("sheen_tint", &m.sheen_tint),
+        ("flatness", &m.flatness),
+        ("clearcoat", &m.clearcoat),
+        ("clearcoat_gloss", &m.clearcoat_gloss),
+    ] {
+        check_texture(what, t)?;
+    }
+    check_ior("eta", m.eta)?;
+    let rates = [
+        ("main_specular_sampling_rate", m.main_specular_sampling_rate),
+        ("clearcoat_sampling_rate", m.clearcoat_sampling_rate),
+        (
+            "diffuse_reflectance_sampling_rate",
+            m.diffuse_reflectance_sampling_rate,
+        ),
+    ];
+    for (what, r) in rates {
+        if !(r.is_finite() && r >= 0.0) {
+            return Err(RenderError::invalid(what, r, "finite and ≥ 0"));
+        }
+    }
+    if m.main_specular_sampling_rate <= 0.0 {
+        return Err(RenderError::invalid(
+            "main_specular_sampling_rate",
+            m.main_specular_sampling_rate,
+            "> 0 (the main specular lobe must be sampled)",
+        ));
+    }
+    Ok(())
 }
 
 /// A mixing weight or opacity: a texture with finite values in [0, 1] (Mitsuba clamps to that

@@ -27,6 +27,8 @@ use std::sync::Arc;
 
 #[path = "bsdf_layered.rs"]
 mod bsdf_layered;
+#[path = "bsdf_principled.rs"]
+mod bsdf_principled;
 #[path = "bsdf_rough.rs"]
 mod bsdf_rough;
 #[path = "shapes.rs"]
@@ -71,6 +73,7 @@ plugin_enum!(
         Mask = "mask",
         BlendBsdf = "blendbsdf",
         NormalMap = "normalmap",
+        Principled = "principled",
     }
 );
 
@@ -771,15 +774,15 @@ impl<'a> Builder<'a> {
                     int_ior: ior(&p, "int_ior", "bk7")?,
                     ext_ior: ior(&p, "ext_ior", "air")?,
                     fresnel: fresnel(&p)?,
-                    specular_reflectance: p.color(
+                    specular_reflectance: self.texture_param(
+                        &p,
                         "specular_reflectance",
                         Color::ONE,
-                        Role::Reflectance,
                     )?,
-                    specular_transmittance: p.color(
+                    specular_transmittance: self.texture_param(
+                        &p,
                         "specular_transmittance",
                         Color::ONE,
-                        Role::Reflectance,
                     )?,
                 };
                 Bsdf::Dielectric(d)
@@ -807,7 +810,7 @@ impl<'a> Builder<'a> {
                 }
                 Bsdf::ThinDielectric(d)
             }
-            BsdfPlugin::Conductor => Bsdf::Conductor(bsdf_rough::conductor(&p, e)?),
+            BsdfPlugin::Conductor => Bsdf::Conductor(self.conductor(&p, e)?),
             BsdfPlugin::RoughConductor => self.rough_conductor(&p, e)?,
             BsdfPlugin::RoughDielectric => self.rough_dielectric(&p)?,
             BsdfPlugin::Plastic => self.plastic(&p)?,
@@ -851,6 +854,7 @@ impl<'a> Builder<'a> {
             BsdfPlugin::Mask => self.mask_bsdf(e, &p)?,
             BsdfPlugin::BlendBsdf => self.blend_bsdf(e, &p)?,
             BsdfPlugin::NormalMap => self.normalmap_bsdf(e, &p)?,
+            BsdfPlugin::Principled => self.principled(&p)?,
         };
         p.finish(&mut self.warnings)?;
         Ok(m)

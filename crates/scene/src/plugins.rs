@@ -356,10 +356,9 @@ pub static PLUGINS: &[Plugin] = &[
         &[r("material"), r("eta"), r("k"), r("specular_reflectance")],
     ),
     partly(Bsdf, "twosided", "a different bsdf on each side", &[]),
-    partly(
+    yes(
         Bsdf,
         "roughdielectric",
-        "textured specular_reflectance and specular_transmittance",
         &[
             r("int_ior"),
             r("ext_ior"),
@@ -376,7 +375,7 @@ pub static PLUGINS: &[Plugin] = &[
     partly(
         Bsdf,
         "roughconductor",
-        "textured eta, k and specular_reflectance",
+        "textured eta and k",
         &[
             r("distribution"),
             r("alpha"),
@@ -389,10 +388,9 @@ pub static PLUGINS: &[Plugin] = &[
             r("specular_reflectance"),
         ],
     ),
-    partly(
+    yes(
         Bsdf,
         "plastic",
-        "a textured specular_reflectance",
         &[
             r("int_ior"),
             r("ext_ior"),
@@ -401,10 +399,9 @@ pub static PLUGINS: &[Plugin] = &[
             r("nonlinear"),
         ],
     ),
-    partly(
+    yes(
         Bsdf,
         "roughplastic",
-        "a textured specular_reflectance",
         &[
             r("int_ior"),
             r("ext_ior"),
@@ -423,7 +420,28 @@ pub static PLUGINS: &[Plugin] = &[
     yes(Bsdf, "blendbsdf", &[r("weight")]),
     yes(Bsdf, "mask", &[r("opacity")]),
     yes(Bsdf, "null", &[]),
-    later(Bsdf, "principled", MATERIALS),
+    yes(
+        Bsdf,
+        "principled",
+        &[
+            r("base_color"),
+            r("roughness"),
+            r("anisotropic"),
+            r("metallic"),
+            r("spec_trans"),
+            r("eta"),
+            r("specular"),
+            r("spec_tint"),
+            r("sheen"),
+            r("sheen_tint"),
+            r("flatness"),
+            r("clearcoat"),
+            r("clearcoat_gloss"),
+            r("diffuse_reflectance_sampling_rate"),
+            r("main_specular_sampling_rate"),
+            r("clearcoat_sampling_rate"),
+        ],
+    ),
     later(Bsdf, "principledthin", MATERIALS),
     later(Bsdf, "hair", MATERIALS),
     later(Bsdf, "measured", MATERIALS),

@@ -32,6 +32,7 @@ const SCENES: &[&str] = &[
     "rough_metals",
     "plastics",
     "cylinders",
+    "principled",
 ];
 
 fn root() -> PathBuf {
