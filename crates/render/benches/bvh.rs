@@ -1,4 +1,5 @@
-//! BVH build time and single-threaded ray throughput on a ~1.3M-triangle icosphere.
+//! Wide-BVH build time and single-threaded ray throughput on a ~1.3M-triangle icosphere (on the
+//! default SIMD path; `SNELL_SIMD=scalar|sse2|avx2` picks another).
 //!
 //! `cargo bench -p snell-render --bench bvh`. Primary rays: a pinhole camera grid looking at the mesh.
 //! Incoherent rays: origins uniform on a sphere around the mesh, aimed at random points inside it.
@@ -8,8 +9,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Affine3A, Vec3};
-use snell_render::accel::Geometry;
-use snell_render::accel::bvh::Bvh;
+use snell_render::accel::wide::{Prim, WideBvh};
+use snell_render::accel::{Geometry, SimdPath};
 use snell_render::core::{Aabb, Ray};
 use snell_render::sampling::Pcg32;
 use snell_render::shape::Shape;
@@ -63,28 +64,30 @@ fn bench(c: &mut Criterion) {
     let shape_time = t0.elapsed();
     let tris = shape.primitive_count();
     let bounds: Vec<Aabb> = (0..tris).map(|i| shape.primitive_bounds(i)).collect();
-    let centroids: Vec<Vec3> = bounds.iter().map(Aabb::centroid).collect();
+    let verts: Vec<[Vec3; 3]> = (0..tris).map(|i| shape.triangle(i).unwrap()).collect();
 
     let t0 = Instant::now();
     let geo = Geometry::new(vec![shape.clone()]).expect("geometry");
     let geo_time = t0.elapsed();
     let bvh = geo.bvh();
-    let leaves = bvh.nodes().filter(|n| n.is_leaf() && n.count > 0).count();
+    let leaves = bvh.leaf_count();
     let shape_bytes = tris * (12 + 4) + tris / 2 * 12; // indices + area CDF + vertices (V ≈ T/2)
     println!(
-        "bvh bench: {tris} triangles; Shape::mesh {:.0} ms; Geometry::new {:.0} ms; {} nodes ({leaves} \
-         leaves, {:.2} tris/leaf), SAH cost {:.1}",
+        "bvh bench: {tris} triangles; Shape::mesh {:.0} ms; Geometry::new {:.0} ms; {} 4-wide nodes \
+         ({leaves} leaves, {:.2} tris/leaf, {} packets, {:.2} tris/packet); SIMD path {:?}",
         shape_time.as_secs_f64() * 1e3,
         geo_time.as_secs_f64() * 1e3,
         bvh.node_count(),
         tris as f64 / leaves as f64,
-        bvh.sah_cost()
+        bvh.packet_count(),
+        tris as f64 / bvh.packet_count() as f64,
+        SimdPath::auto(),
     );
     println!(
-        "bvh bench: bytes/triangle: nodes {:.1} + prim index 4 + slot triangles {:.1} = {:.1} in the \
+        "bvh bench: bytes/triangle: nodes {:.1} + packets (with the vertex copies) {:.1} = {:.1} in the \
          accelerator; shape's own mesh arrays ≈ {:.1} more",
-        (bvh.node_count() * 32) as f64 / tris as f64,
-        (geo.accel_memory_bytes() - bvh.memory_bytes()) as f64 / tris as f64,
+        (bvh.node_count() * 128) as f64 / tris as f64,
+        (bvh.packet_count() * 160) as f64 / tris as f64,
         geo.accel_memory_bytes() as f64 / tris as f64,
         shape_bytes as f64 / tris as f64
     );
@@ -95,7 +98,11 @@ fn bench(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(4));
     g.throughput(criterion::Throughput::Elements(tris as u64));
     g.bench_function("build_1.3M_tris", |b| {
-        b.iter(|| black_box(Bvh::build(black_box(&bounds), black_box(&centroids))))
+        b.iter(|| {
+            black_box(WideBvh::build(black_box(&bounds), |i| {
+                Prim::Triangle(verts[i as usize])
+            }))
+        })
     });
 
     for (name, rays) in [

@@ -1,8 +1,9 @@
 //! The BVH must return exactly what testing every primitive returns: same distance (bitwise), same
-//! primitive (except exact ties), same hit record, and the same shadow-ray answers.
+//! primitive (the lowest id on exact ties), same hit record, and the same shadow-ray answers, on every
+//! SIMD path this CPU has (scalar, SSE2, AVX2).
 
 use glam::{Affine3A, Quat, Vec3};
-use snell_render::accel::Geometry;
+use snell_render::accel::{Geometry, SimdPath};
 use snell_render::core::Ray;
 use snell_render::sampling::Pcg32;
 use snell_render::shape::Shape;
@@ -37,58 +38,64 @@ fn rays(rng: &mut Rng, n: usize, r: f32, aim: f32) -> Vec<Ray> {
         .collect()
 }
 
-/// Compares BVH and brute force on every ray; returns the fraction of rays that hit.
+/// Compares BVH (on every available SIMD path) and brute force on every ray; returns the fraction of
+/// rays that hit.
 fn compare(geo: &Geometry, rays: &[Ray], rng: &mut Rng) -> f32 {
+    let paths: Vec<SimdPath> = SimdPath::available().collect();
+    assert!(paths.contains(&SimdPath::Scalar));
+    #[cfg(target_arch = "x86_64")]
+    assert!(paths.contains(&SimdPath::Sse2));
     let mut hits = 0;
-    let mut ties = 0;
     for (k, ray) in rays.iter().enumerate() {
         let t_max = if k % 7 == 0 {
             rng.next_range(0.5, 4.0)
         } else {
             f32::INFINITY
         };
-        let bvh = geo.intersect(ray, t_max);
-        let brute = geo.intersect_brute_force(ray, t_max);
-        match (bvh, brute) {
-            (None, None) => {}
-            (Some(a), Some(b)) => {
-                hits += 1;
-                assert_eq!(
-                    a.t.to_bits(),
-                    b.t.to_bits(),
-                    "ray {k}: t {} vs {}",
-                    a.t,
-                    b.t
-                );
-                if a.prim != b.prim {
-                    ties += 1; // equal t: an exact tie (shared edge/vertex or coincident triangles)
-                } else {
-                    assert_eq!(a, b, "ray {k}: hit records differ");
-                }
-                assert!(a.t > 0.0 && a.t < t_max);
-            }
-            (a, b) => panic!("ray {k}: BVH {a:?} vs brute force {b:?}"),
-        }
         // Shadow rays: the same t_max, or a random one (shorter or longer than the closest hit).
         let tm = if k % 2 == 0 {
             t_max
         } else {
             rng.next_range(0.1, 5.0)
         };
-        assert_eq!(
-            geo.occluded(ray, tm),
-            geo.occluded_brute_force(ray, tm),
-            "ray {k}: occluded(t_max = {tm})"
-        );
-        if let Some(h) = bvh {
-            assert!(geo.occluded(ray, t_max), "ray {k}: hit but not occluded");
-            assert!(
-                !geo.occluded(ray, h.t),
-                "ray {k}: occluded before its closest hit"
+        let brute = geo.intersect_brute_force(ray, t_max);
+        let brute_occluded = geo.occluded_brute_force(ray, tm);
+        hits += brute.is_some() as usize;
+        for &path in &paths {
+            let bvh = geo.intersect_on(path, ray, t_max);
+            match (bvh, brute) {
+                (None, None) => {}
+                (Some(a), Some(b)) => {
+                    assert_eq!(
+                        a.t.to_bits(),
+                        b.t.to_bits(),
+                        "ray {k} ({path:?}): t {} vs {}",
+                        a.t,
+                        b.t
+                    );
+                    // Same primitive (ties go to the lowest id on both sides), same bits.
+                    assert_eq!(a, b, "ray {k} ({path:?}): hit records differ");
+                    assert!(a.t > 0.0 && a.t < t_max);
+                }
+                (a, b) => panic!("ray {k} ({path:?}): BVH {a:?} vs brute force {b:?}"),
+            }
+            assert_eq!(
+                geo.occluded_on(path, ray, tm),
+                brute_occluded,
+                "ray {k} ({path:?}): occluded(t_max = {tm})"
             );
+            if let Some(h) = bvh {
+                assert!(
+                    geo.occluded_on(path, ray, t_max),
+                    "ray {k} ({path:?}): hit but not occluded"
+                );
+                assert!(
+                    !geo.occluded_on(path, ray, h.t),
+                    "ray {k} ({path:?}): occluded before its closest hit"
+                );
+            }
         }
     }
-    assert!(ties <= rays.len() / 100, "{ties} ties is implausibly many");
     hits as f32 / rays.len() as f32
 }
 
@@ -228,4 +235,23 @@ fn empty_geometry() {
     assert!(geo.intersect(&ray, f32::INFINITY).is_none());
     assert!(!geo.occluded(&ray, f32::INFINITY));
     assert_eq!(geo.primitive_count(), 0);
+}
+
+#[test]
+fn coincident_copies_tie_to_the_lowest_id_on_every_path() {
+    // Every triangle of a soup three times, at scattered ids: each hit is an exact three-way tie,
+    // which the BVH must settle as brute force does (lowest id), whatever leaves the copies land in.
+    let mut rng = Pcg32::new(0x5EED_0004, 1);
+    let base = soup(&mut rng, 1500, 0.08);
+    let n = base.indices.len();
+    let mut order: Vec<usize> = (0..3 * n).collect();
+    for i in (1..order.len()).rev() {
+        order.swap(i, rng.next_u32() as usize % (i + 1));
+    }
+    let indices: Vec<[u32; 3]> = order.iter().map(|&k| base.indices[k % n]).collect();
+    let mesh = TriangleMesh::new(base.positions.clone(), None, None, indices).unwrap();
+    let geo = Geometry::new(vec![Shape::mesh(mesh, Affine3A::IDENTITY).unwrap()]).unwrap();
+    let rays = rays(&mut rng, 3000, 3.0, 0.9);
+    let frac = compare(&geo, &rays, &mut rng);
+    assert!(frac >= 0.3, "only {frac} of the rays hit");
 }

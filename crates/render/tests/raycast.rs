@@ -3,7 +3,8 @@
 //! direction's length, and bad meshes are errors naming the element.
 
 use glam::Vec3;
-use snell_render::accel::triangles::TriangleAccel;
+use snell_render::accel::SimdPath;
+use snell_render::accel::triangles::{TriangleAccel, TriangleHit};
 use snell_render::sampling::Pcg32;
 
 /// `n` random small triangles in the unit cube.
@@ -40,6 +41,22 @@ fn closest_and_any_hit_match_brute_force() {
         let b = accel.intersect_brute_force(o, d, t_max);
         assert_eq!(a, b, "ray {k}: {o} {d} t_max {t_max}");
         assert_eq!(accel.occluded(o, d, t_max), b.is_some(), "ray {k}");
+        // Every SIMD path this CPU has returns the same bits (t, face, u, v).
+        let bits = |h: Option<TriangleHit>| {
+            h.map(|h| (h.t.to_bits(), h.face, h.u.to_bits(), h.v.to_bits()))
+        };
+        for path in SimdPath::available() {
+            assert_eq!(
+                bits(accel.intersect_on(path, o, d, t_max)),
+                bits(b),
+                "ray {k} on {path:?}"
+            );
+            assert_eq!(
+                accel.occluded_on(path, o, d, t_max),
+                b.is_some(),
+                "ray {k} on {path:?}"
+            );
+        }
         if let Some(h) = a {
             hits += 1;
             // The hit point from (t, u, v) lies on the face: p(t) = (1 − u − v) p0 + u p1 + v p2.

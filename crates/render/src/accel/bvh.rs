@@ -1,8 +1,5 @@
-//! A bounding volume hierarchy over arbitrary primitives, built with a binned surface-area heuristic
-//! and traversed closest-first.
-//!
-//! The BVH knows only primitive bounds and centroids; intersection is a closure, so the same structure
-//! serves triangles, analytic shapes or anything else (see [`super::Geometry`]).
+//! The binary bounding volume hierarchy the wide BVH is collapsed from ([`super::wide`]), built with a
+//! binned surface-area heuristic over primitive bounds and centroids only.
 //!
 //! * **Build**: top-down, binned SAH (Wald 2007; pbrt-v4 §7.3.2) with [`SAH_BINS`] bins on all three
 //!   axes, leaf/split decided by the SAH cost, at most [`MAX_LEAF_PRIMS`] primitives per leaf. Large
@@ -10,14 +7,11 @@
 //! * **Layout**: one flat array of 32-byte [`BvhNode`]s in depth-first order; the two children of an
 //!   interior node are adjacent (`offset`, `offset + 1`, `offset` even) and share one 64-byte-aligned
 //!   cache line, so each traversal step costs one cache miss; a leaf names a range of the primitive
-//!   index array. Primitive data can be stored in that order ("slots") so leaves read memory contiguously.
-//! * **Traversal**: a fixed-size stack (no allocation per ray), precomputed inverse direction, both
-//!   children's boxes tested at their parent and the nearer visited first, stack entries skipped when
-//!   their entry distance lies beyond the closest hit found so far.
+//!   index array; a subtree's primitives are one contiguous range of it.
 
-use glam::{Vec3, Vec3A};
+use glam::Vec3;
 
-use crate::core::{Aabb, Ray, gamma};
+use crate::core::Aabb;
 
 /// `rayon::join` with the `parallel` feature, else both closures in turn on this thread.
 #[cfg(feature = "parallel")]
@@ -36,11 +30,8 @@ pub const MAX_LEAF_PRIMS: usize = 8;
 const TRAVERSAL_COST: f32 = 2.0;
 /// Subtrees with more primitives than this are built with `rayon::join`.
 const PARALLEL_THRESHOLD: usize = 4096;
-/// Traversal stack depth. The builder caps tree depth below it.
-const STACK_SIZE: usize = 64;
-const MAX_DEPTH: usize = STACK_SIZE - 2;
-
-const FAR_SCALE: f32 = 1.0 + 2.0 * gamma(3);
+/// The builder caps tree depth below 64 (the wide traversal's stack is sized for it).
+const MAX_DEPTH: usize = 62;
 
 /// One node: bounds and either two adjacent children or a range of primitive slots. 32 bytes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -82,47 +73,6 @@ pub struct Bvh {
     /// Node `i` is `pairs[i / 2].0[i % 2]`; node 0 is the root, node 1 unused.
     pairs: Vec<NodePair>,
     prim_indices: Vec<u32>,
-}
-
-/// Per-ray data for the box tests, computed once per ray.
-#[derive(Clone, Copy)]
-struct RayBoxData {
-    o: Vec3A,
-    inv_d: Vec3A,
-}
-
-impl RayBoxData {
-    #[inline]
-    fn new(ray: &Ray) -> Self {
-        // Zero (or denormal) direction components would give 1/d = ±∞ and 0·∞ = NaN on slab
-        // boundaries; ±f32::MAX keeps every product a number with the right sign.
-        let inv = |d: f32| {
-            let r = 1.0 / d;
-            if r.is_finite() {
-                r
-            } else {
-                f32::MAX.copysign(d)
-            }
-        };
-        RayBoxData {
-            o: Vec3A::from(ray.o),
-            inv_d: Vec3A::new(inv(ray.d.x), inv(ray.d.y), inv(ray.d.z)),
-        }
-    }
-
-    /// Entry distance of the node's box within `[0, t_max]`, or `None`.
-    #[inline(always)]
-    fn hit(&self, n: &BvhNode, t_max: f32) -> Option<f32> {
-        let t_lo = (Vec3A::from_array(n.min) - self.o) * self.inv_d;
-        let t_hi = (Vec3A::from_array(n.max) - self.o) * self.inv_d;
-        // No NaN can arise (finite inverse direction), so plain comparisons suffice.
-        let t_near = t_lo.min(t_hi).max_element();
-        let t_near = if t_near > 0.0 { t_near } else { 0.0 };
-        // pbrt-v4: enlarge the far distance by 1 + 2γ(3) so rounding never culls a grazed box.
-        let t_far = t_lo.max(t_hi).min_element() * FAR_SCALE;
-        let t_far = if t_far < t_max { t_far } else { t_max };
-        if t_near <= t_far { Some(t_near) } else { None }
-    }
 }
 
 struct BuildInput<'a> {
@@ -237,122 +187,6 @@ impl Bvh {
                 }
             })
             .sum()
-    }
-
-    /// Closest hit: `intersect(prim, ray, t_max)` returns the hit distance of primitive `prim` if it
-    /// is below `t_max`. Returns the closest primitive and its distance.
-    #[inline]
-    pub fn traverse<F>(&self, ray: &Ray, t_max: f32, mut intersect: F) -> Option<(u32, f32)>
-    where
-        F: FnMut(u32, &Ray, f32) -> Option<f32>,
-    {
-        let idx = &self.prim_indices;
-        self.traverse_slots(ray, t_max, |slot, r, t| intersect(idx[slot], r, t))
-            .map(|(slot, t)| (idx[slot], t))
-    }
-
-    /// As [`Bvh::traverse`], but the closure receives the *slot* (position in
-    /// [`Bvh::prim_indices`]), for callers that store primitive data in slot order.
-    #[inline]
-    pub fn traverse_slots<F>(&self, ray: &Ray, t_max: f32, intersect: F) -> Option<(usize, f32)>
-    where
-        F: FnMut(usize, &Ray, f32) -> Option<f32>,
-    {
-        self.traverse_core::<false, F>(ray, t_max, intersect)
-    }
-
-    /// Any hit within `t_max` (for shadow rays): stops at the first primitive for which
-    /// `hit(prim, ray, t_max)` is true.
-    #[inline]
-    pub fn any_hit<F>(&self, ray: &Ray, t_max: f32, mut hit: F) -> bool
-    where
-        F: FnMut(u32, &Ray, f32) -> bool,
-    {
-        let idx = &self.prim_indices;
-        self.any_hit_slots(ray, t_max, |slot, r, t| hit(idx[slot], r, t))
-    }
-
-    /// As [`Bvh::any_hit`], with slots instead of primitive ids.
-    #[inline]
-    pub fn any_hit_slots<F>(&self, ray: &Ray, t_max: f32, mut hit: F) -> bool
-    where
-        F: FnMut(usize, &Ray, f32) -> bool,
-    {
-        self.traverse_core::<true, _>(ray, t_max, |slot, r, t| hit(slot, r, t).then_some(t))
-            .is_some()
-    }
-
-    /// The one traversal loop for closest and any hit. `intersect(slot, ray, t)` returns the distance of
-    /// a hit closer than `t`. With `ANY` the first hit ends the traversal; otherwise the closest wins, the
-    /// nearer child is visited first and stack entries beyond the closest hit so far are skipped.
-    #[inline(always)]
-    fn traverse_core<const ANY: bool, F>(
-        &self,
-        ray: &Ray,
-        t_max: f32,
-        mut intersect: F,
-    ) -> Option<(usize, f32)>
-    where
-        F: FnMut(usize, &Ray, f32) -> Option<f32>,
-    {
-        let pairs = &self.pairs[..];
-        let root = &pairs.first()?.0[0];
-        let rd = RayBoxData::new(ray);
-        let mut best_t = t_max;
-        let mut best = None;
-        rd.hit(root, best_t)?;
-        let mut stack = [(0u32, 0f32); STACK_SIZE];
-        let mut sp = 0usize;
-        let mut node = root;
-        loop {
-            if node.count > 0 {
-                let first = node.offset as usize;
-                for slot in first..first + node.count as usize {
-                    match intersect(slot, ray, best_t) {
-                        Some(t) if ANY => return Some((slot, t)),
-                        Some(t) if t < best_t => {
-                            best_t = t;
-                            best = Some(slot);
-                        }
-                        _ => {}
-                    }
-                }
-            } else {
-                let c = node.offset as usize;
-                let [l, r] = &pairs[c >> 1].0;
-                match (rd.hit(l, best_t), rd.hit(r, best_t)) {
-                    (Some(tl), Some(tr)) => {
-                        let (near, far, t_far) = if tl <= tr { (l, c + 1, tr) } else { (r, c, tl) };
-                        stack[sp] = (far as u32, t_far);
-                        sp += 1;
-                        node = near;
-                        continue;
-                    }
-                    (Some(_), None) => {
-                        node = l;
-                        continue;
-                    }
-                    (None, Some(_)) => {
-                        node = r;
-                        continue;
-                    }
-                    (None, None) => {}
-                }
-            }
-            // Pop the next node whose entry distance still lies before the closest hit (always, for
-            // any-hit: best_t stays t_max).
-            loop {
-                if sp == 0 {
-                    return best.map(|s| (s, best_t));
-                }
-                sp -= 1;
-                let (n, t_enter) = stack[sp];
-                if ANY || t_enter <= best_t {
-                    node = &pairs[n as usize >> 1].0[n as usize & 1];
-                    break;
-                }
-            }
-        }
     }
 }
 
@@ -545,8 +379,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn build_and_traverse_boxes() {
-        // A row of unit boxes along x; a ray along +x hits box 0 first.
+    fn every_primitive_in_one_leaf_and_subtrees_contiguous() {
+        // A row of unit boxes along x.
         let bounds: Vec<Aabb> = (0..100)
             .map(|i| {
                 let c = Vec3::new(3.0 * i as f32, 0.0, 0.0);
@@ -556,29 +390,18 @@ mod tests {
         let cents: Vec<Vec3> = bounds.iter().map(Aabb::centroid).collect();
         let bvh = Bvh::build(&bounds, &cents);
         assert_eq!(bvh.prim_indices().len(), 100);
-        let ray = Ray::new(Vec3::new(-10.0, 0.0, 0.0), Vec3::X);
-        let mut tests = 0;
-        let hit = bvh.traverse(&ray, f32::INFINITY, |p, r, t| {
-            tests += 1;
-            bounds[p as usize]
-                .intersect(r, r.d.recip(), t)
-                .map(|(t0, _)| t0)
-        });
-        assert_eq!(hit.map(|h| h.0), Some(0));
-        assert!(
-            tests < 30,
-            "closest-first traversal culls far boxes ({tests} tests)"
-        );
-        assert!(bvh.any_hit(&ray, 20.0, |p, r, t| bounds[p as usize].hit(r, t)));
-        assert!(!bvh.any_hit(&ray, 9.0, |p, r, t| bounds[p as usize].hit(r, t)));
-        // Every primitive sits in exactly one leaf.
         let mut seen = vec![0; 100];
         for n in bvh.nodes().filter(|n| n.is_leaf()) {
             for s in n.offset..n.offset + n.count {
-                seen[bvh.prim_indices()[s as usize] as usize] += 1;
+                let p = bvh.prim_indices()[s as usize] as usize;
+                seen[p] += 1;
+                // The leaf's box holds its primitives.
+                assert!(n.bounds().union(bounds[p]) == n.bounds());
             }
         }
         assert!(seen.iter().all(|&c| c == 1));
+        // Separated boxes along x: the SAH splits them into small leaves.
+        assert!(bvh.nodes().all(|n| n.count as usize <= MAX_LEAF_PRIMS));
     }
 
     #[test]

@@ -1,25 +1,28 @@
 //! The scene's geometry: every shape's primitives (each triangle, each analytic shape) under one
-//! [`Bvh`], answering closest-hit and shadow (any-hit) queries.
+//! 4-wide [`WideBvh`], answering closest-hit and shadow (any-hit) queries.
 //!
 //! Primitive ids are global: shape 0's primitives first (a mesh's triangles in order, an analytic shape
-//! one id), then shape 1's, and so on. Triangle vertices are copied in BVH leaf order ("slots"), so a
-//! leaf reads its triangles from contiguous memory without an index indirection.
+//! one id), then shape 1's, and so on. Triangle vertices are copied into the BVH's leaf packets, so a
+//! leaf reads its triangles from contiguous memory without an index indirection; analytic shapes are
+//! "other" primitives of the BVH, intersected here through [`Slot`] (the place for further non-triangle
+//! kinds, such as instances).
 
 use glam::Vec3;
 
 pub mod bvh;
+pub mod simd;
 pub mod triangles;
+pub mod wide;
 
 use crate::RenderError;
 use crate::core::{Aabb, Ray, SurfaceHit};
 use crate::shape::{Shape, TriangleRay, intersect_triangle};
-use bvh::Bvh;
+pub use simd::SimdPath;
+use wide::{Found, FoundKind, Prim, WideBvh};
 
-/// A primitive in slot order.
+/// A non-triangle primitive, by its BVH payload.
 #[derive(Clone, Copy, Debug)]
 enum Slot {
-    /// World-space triangle vertices.
-    Triangle([Vec3; 3]),
     /// An analytic shape, by index.
     Analytic(u32),
 }
@@ -30,8 +33,15 @@ pub struct Geometry {
     shapes: Vec<Shape>,
     /// `prim_start[s]` = first global primitive id of shape `s`; one extra entry at the end.
     prim_start: Vec<u32>,
-    bvh: Bvh,
-    slots: Vec<Slot>,
+    bvh: WideBvh,
+    /// Non-triangle primitives; a BVH "other" primitive's payload indexes this.
+    others: Vec<Slot>,
+}
+
+/// A primitive while building.
+enum BuildPrim {
+    Triangle([Vec3; 3]),
+    Other(u32),
 }
 
 impl Geometry {
@@ -46,40 +56,39 @@ impl Geometry {
             ));
         }
         let mut prim_start = Vec::with_capacity(shapes.len() + 1);
-        let mut prims: Vec<Slot> = Vec::with_capacity(total);
+        let mut prims: Vec<BuildPrim> = Vec::with_capacity(total);
+        let mut others = Vec::new();
         for (s, shape) in shapes.iter().enumerate() {
             prim_start.push(prims.len() as u32);
             if shape.is_mesh() {
                 prims.extend(
                     (0..shape.primitive_count())
-                        .filter_map(|i| shape.triangle(i).map(Slot::Triangle)),
+                        .filter_map(|i| shape.triangle(i).map(BuildPrim::Triangle)),
                 );
             } else {
-                prims.push(Slot::Analytic(s as u32));
+                prims.push(BuildPrim::Other(others.len() as u32));
+                others.push(Slot::Analytic(s as u32));
             }
         }
         prim_start.push(prims.len() as u32);
         let bounds: Vec<Aabb> = prims
             .iter()
             .map(|p| match *p {
-                Slot::Triangle(t) => Aabb::from_points(t),
-                Slot::Analytic(s) => shapes[s as usize].bounds(),
+                BuildPrim::Triangle(t) => Aabb::from_points(t),
+                BuildPrim::Other(o) => match others[o as usize] {
+                    Slot::Analytic(s) => shapes[s as usize].bounds(),
+                },
             })
             .collect();
-        let centroids: Vec<Vec3> = bounds.iter().map(Aabb::centroid).collect();
-        let bvh = Bvh::build(&bounds, &centroids);
-        drop(bounds);
-        drop(centroids);
-        let slots = bvh
-            .prim_indices()
-            .iter()
-            .map(|&p| prims[p as usize])
-            .collect();
+        let bvh = WideBvh::build(&bounds, |i| match prims[i as usize] {
+            BuildPrim::Triangle(t) => Prim::Triangle(t),
+            BuildPrim::Other(o) => Prim::Other(o),
+        });
         Ok(Geometry {
             shapes,
             prim_start,
             bvh,
-            slots,
+            others,
         })
     }
 
@@ -95,18 +104,18 @@ impl Geometry {
 
     /// Number of primitives (triangles plus analytic shapes).
     pub fn primitive_count(&self) -> usize {
-        self.slots.len()
+        self.bvh.primitive_count()
     }
 
     /// The BVH (for diagnostics).
-    pub fn bvh(&self) -> &Bvh {
+    pub fn bvh(&self) -> &WideBvh {
         &self.bvh
     }
 
-    /// Bytes held by the acceleration structure: BVH nodes, primitive index array and the slot-ordered
-    /// triangle copies (the shapes' own vertex arrays are not counted).
+    /// Bytes held by the acceleration structure: BVH nodes and packets (with the triangles' vertex
+    /// copies) and the other-primitive table (the shapes' own vertex arrays are not counted).
     pub fn accel_memory_bytes(&self) -> usize {
-        self.bvh.memory_bytes() + self.slots.len() * size_of::<Slot>()
+        self.bvh.memory_bytes() + self.others.len() * size_of::<Slot>()
     }
 
     /// Shape index and local primitive index of global primitive `prim`.
@@ -116,86 +125,104 @@ impl Geometry {
         (s, (prim - self.prim_start[s]) as usize)
     }
 
+    /// Distance to the non-triangle primitive with `payload`, if below `t_max`.
     #[inline(always)]
-    fn slot_t(&self, slot: &Slot, tr: &TriangleRay, ray: &Ray, t_max: f32) -> Option<f32> {
-        match slot {
-            Slot::Triangle(v) => intersect_triangle(tr, v, t_max).map(|h| h.0),
-            Slot::Analytic(s) => self.shapes[*s as usize].intersect_analytic(ray, t_max),
+    fn other_t(&self, payload: u32, ray: &Ray, t_max: f32) -> Option<f32> {
+        match self.others[payload as usize] {
+            Slot::Analytic(s) => self.shapes[s as usize].intersect_analytic(ray, t_max),
         }
     }
 
+    /// The hit record of what the traversal found.
     #[inline]
-    fn finish(
-        &self,
-        prim: u32,
-        slot: &Slot,
-        tr: &TriangleRay,
-        ray: &Ray,
-        t_max: f32,
-    ) -> Option<SurfaceHit> {
-        let (s, local) = self.locate(prim);
+    fn finish(&self, found: Found, ray: &Ray) -> Option<SurfaceHit> {
+        let (s, local) = self.locate(found.prim);
         let shape = &self.shapes[s];
-        match slot {
-            Slot::Triangle(v) => {
-                let (t, b) = intersect_triangle(tr, v, t_max)?;
-                shape.hit_triangle(local, v, t, b, s as u32, prim)
+        // Recompute the winner exactly as during traversal (the packet test and the scalar test give
+        // the same bits) to get its barycentrics / hit record. The distance does not depend on t_max
+        // (for analytic shapes the winner is the smallest positive root either way), so the
+        // recomputation runs unbounded and cannot lose the hit to rounding.
+        let hit = match found.kind {
+            FoundKind::Triangle { packet, lane } => {
+                let v = self.bvh.packet(packet).triangle(lane as usize);
+                let (t, b) = intersect_triangle(&TriangleRay::new(ray), &v, f32::INFINITY)?;
+                shape.hit_triangle(local, &v, t, b, s as u32, found.prim)
             }
-            Slot::Analytic(_) => shape.hit_analytic(ray, t_max, s as u32, prim),
-        }
+            FoundKind::Other(payload) => match self.others[payload as usize] {
+                Slot::Analytic(_) => shape.hit_analytic(ray, f32::INFINITY, s as u32, found.prim),
+            },
+        };
+        debug_assert!(hit.is_none_or(|h| h.t == found.t));
+        hit
     }
 
-    /// Closest intersection with `0 < t < t_max`.
+    /// Closest intersection with `0 < t < t_max` (on exact ties the lowest primitive id).
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
-        let tr = TriangleRay::new(ray);
-        let slots = &self.slots[..];
-        let (slot, t) = self
-            .bvh
-            .traverse_slots(ray, t_max, |i, r, t| self.slot_t(&slots[i], &tr, r, t))?;
-        let prim = self.bvh.prim_indices()[slot];
-        // Recompute the winner exactly as during traversal to get its barycentrics / hit record. The
-        // distance does not depend on t_max (for analytic shapes the winner is the smallest positive
-        // root either way), so the recomputation runs unbounded and cannot lose the hit to rounding.
-        let hit = self.finish(prim, &slots[slot], &tr, ray, f32::INFINITY);
-        debug_assert!(hit.is_none_or(|h| h.t == t));
-        hit
+        self.intersect_on(SimdPath::auto(), ray, t_max)
+    }
+
+    /// [`Geometry::intersect`] on a given SIMD path (every path gives the same result).
+    pub fn intersect_on(&self, path: SimdPath, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
+        let found = self.bvh.closest(path, ray, t_max, |payload, _, r, t| {
+            self.other_t(payload, r, t)
+        })?;
+        self.finish(found, ray)
     }
 
     /// Whether anything lies on the ray within `0 < t < t_max` (shadow rays).
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        let tr = TriangleRay::new(ray);
-        let slots = &self.slots[..];
-        self.bvh.any_hit_slots(ray, t_max, |i, r, t| {
-            self.slot_t(&slots[i], &tr, r, t).is_some()
+        self.occluded_on(SimdPath::auto(), ray, t_max)
+    }
+
+    /// [`Geometry::occluded`] on a given SIMD path.
+    pub fn occluded_on(&self, path: SimdPath, ray: &Ray, t_max: f32) -> bool {
+        self.bvh.any(path, ray, t_max, |payload, _, r, t| {
+            self.other_t(payload, r, t)
         })
     }
 
-    /// [`Geometry::intersect`] by testing every primitive in id order (for tests).
+    /// Every primitive straight from the shapes, in id order: `(id, shape, local index, triangle)`.
+    fn shape_prims(&self) -> impl Iterator<Item = (u32, usize, usize, Option<[Vec3; 3]>)> + '_ {
+        self.shapes.iter().enumerate().flat_map(move |(s, shape)| {
+            let start = self.prim_start[s];
+            let n = self.prim_start[s + 1] - start;
+            (0..n).map(move |l| (start + l, s, l as usize, shape.triangle(l as usize)))
+        })
+    }
+
+    /// [`Geometry::intersect`] by testing every primitive in id order, straight from the shapes (for
+    /// tests).
     pub fn intersect_brute_force(&self, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
         let tr = TriangleRay::new(ray);
-        let mut best: Option<(u32, usize, f32)> = None;
-        let mut best_t = t_max;
-        for (slot, &prim) in self.bvh.prim_indices().iter().enumerate() {
-            if let Some(t) = self.slot_t(&self.slots[slot], &tr, ray, best_t) {
-                // Lowest id on exact ties, independent of the BVH order.
-                let better = match best {
-                    None => true,
-                    Some((bp, _, bt)) => t < bt || (t == bt && prim < bp),
-                };
-                if better && t <= best_t {
-                    best = Some((prim, slot, t));
-                    best_t = t;
-                }
+        let mut best: Option<(u32, usize, usize, Option<[Vec3; 3]>, f32)> = None;
+        for (prim, s, l, tri) in self.shape_prims() {
+            let bound = best.map_or(t_max, |b| b.4);
+            let t = match tri {
+                Some(v) => intersect_triangle(&tr, &v, bound).map(|h| h.0),
+                None => self.shapes[s].intersect_analytic(ray, bound),
+            };
+            // Strictly closer only: in id order, the lowest id wins exact ties.
+            if let Some(t) = t {
+                best = Some((prim, s, l, tri, t));
             }
         }
-        let (prim, slot, _) = best?;
-        self.finish(prim, &self.slots[slot], &tr, ray, f32::INFINITY)
+        let (prim, s, l, tri, _) = best?;
+        let shape = &self.shapes[s];
+        match tri {
+            Some(v) => {
+                let (t, b) = intersect_triangle(&tr, &v, f32::INFINITY)?;
+                shape.hit_triangle(l, &v, t, b, s as u32, prim)
+            }
+            None => shape.hit_analytic(ray, f32::INFINITY, s as u32, prim),
+        }
     }
 
     /// [`Geometry::occluded`] by testing every primitive (for tests).
     pub fn occluded_brute_force(&self, ray: &Ray, t_max: f32) -> bool {
         let tr = TriangleRay::new(ray);
-        self.slots
-            .iter()
-            .any(|s| self.slot_t(s, &tr, ray, t_max).is_some())
+        self.shape_prims().any(|(_, s, _, tri)| match tri {
+            Some(v) => intersect_triangle(&tr, &v, t_max).is_some(),
+            None => self.shapes[s].intersect_analytic(ray, t_max).is_some(),
+        })
     }
 }

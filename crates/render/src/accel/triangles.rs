@@ -1,6 +1,6 @@
 //! Ray casting against one triangle mesh, for users who cast rays from their own code (Python's
-//! `snell.accel`, like Embree's or Open3D's ray-casting scenes): the renderer's BVH and watertight
-//! triangle test, returning `(t, face, u, v)`.
+//! `snell.accel`, like Embree's or Open3D's ray-casting scenes): the renderer's wide BVH, packet
+//! traversal and watertight triangle test, returning `(t, face, u, v)`.
 //!
 //! Directions need not be normalised: `t` is in units of the direction's length (as Embree's `tfar`),
 //! since neither the slab test nor the Woop–Benthin–Wald triangle test assumes unit directions. The
@@ -9,7 +9,8 @@
 
 use glam::Vec3;
 
-use super::bvh::Bvh;
+use super::simd::SimdPath;
+use super::wide::{FoundKind, Prim, WideBvh};
 use crate::RenderError;
 use crate::core::{Aabb, Ray};
 use crate::shape::{TriangleRay, intersect_triangle};
@@ -30,10 +31,8 @@ pub struct TriangleHit {
 /// A triangle mesh under a BVH, for closest-hit and any-hit queries.
 #[derive(Clone, Debug)]
 pub struct TriangleAccel {
-    bvh: Bvh,
-    /// Triangle vertices in BVH slot order.
-    slots: Vec<[Vec3; 3]>,
-    faces: usize,
+    /// The BVH; its packets hold copies of the vertices.
+    bvh: WideBvh,
 }
 
 impl TriangleAccel {
@@ -75,59 +74,43 @@ impl TriangleAccel {
             tris.push([a, b, c]);
         }
         let bounds: Vec<Aabb> = tris.iter().map(|t| Aabb::from_points(*t)).collect();
-        let centroids: Vec<Vec3> = bounds.iter().map(Aabb::centroid).collect();
-        let bvh = Bvh::build(&bounds, &centroids);
-        let slots = bvh
-            .prim_indices()
-            .iter()
-            .map(|&p| tris[p as usize])
-            .collect();
-        Ok(TriangleAccel {
-            bvh,
-            slots,
-            faces: faces.len(),
-        })
+        let bvh = WideBvh::build(&bounds, |i| Prim::Triangle(tris[i as usize]));
+        Ok(TriangleAccel { bvh })
     }
 
     /// Number of faces.
     pub fn face_count(&self) -> usize {
-        self.faces
+        self.bvh.primitive_count()
     }
 
-    /// Bytes of the structure (BVH nodes, the face index array and the slot-ordered vertex copies).
+    /// Bytes of the structure (BVH nodes and packets, which hold the vertex copies).
     pub fn memory_bytes(&self) -> usize {
-        self.bvh.memory_bytes() + self.slots.len() * size_of::<[Vec3; 3]>()
+        self.bvh.memory_bytes()
     }
 
     /// The closest hit with `0 < t < t_max` of the ray from `o` along `d` (any non-zero length).
     pub fn intersect(&self, o: Vec3, d: Vec3, t_max: f32) -> Option<TriangleHit> {
+        self.intersect_on(SimdPath::auto(), o, d, t_max)
+    }
+
+    /// [`TriangleAccel::intersect`] on a given SIMD path (every path gives the same bits).
+    pub fn intersect_on(
+        &self,
+        path: SimdPath,
+        o: Vec3,
+        d: Vec3,
+        t_max: f32,
+    ) -> Option<TriangleHit> {
         let ray = Ray::new(o, d);
-        let tr = TriangleRay::new(&ray);
-        let prims = self.bvh.prim_indices();
-        // The traversal keeps the strictly closest; an exact tie is settled here by the lower face.
-        let mut best: Option<(usize, f32)> = None;
-        self.bvh.traverse_slots(&ray, t_max, |slot, _, t_bound| {
-            // Look up to the bound inclusive, so a later face at exactly the best t is seen too.
-            let bound = if best.is_some() {
-                crate::core::next_float_up(t_bound)
-            } else {
-                t_bound
-            };
-            let (t, _) = intersect_triangle(&tr, &self.slots[slot], bound)?;
-            let better = match best {
-                None => true,
-                Some((b, bt)) => t < bt || (t == bt && prims[slot] < prims[b]),
-            };
-            if better {
-                best = Some((slot, t));
-            }
-            (t < t_bound).then_some(t)
-        });
-        let (slot, _) = best?;
-        let (t, b) = intersect_triangle(&tr, &self.slots[slot], f32::INFINITY)?;
+        let found = self.bvh.closest(path, &ray, t_max, |_, _, _, _| None)?;
+        let FoundKind::Triangle { packet, lane } = found.kind else {
+            return None;
+        };
+        let v = self.bvh.packet(packet).triangle(lane as usize);
+        let (t, b) = intersect_triangle(&TriangleRay::new(&ray), &v, f32::INFINITY)?;
         Some(TriangleHit {
             t,
-            face: prims[slot],
+            face: found.prim,
             u: b[1],
             v: b[2],
         })
@@ -135,28 +118,28 @@ impl TriangleAccel {
 
     /// Whether anything lies on the ray with `0 < t < t_max`.
     pub fn occluded(&self, o: Vec3, d: Vec3, t_max: f32) -> bool {
-        let ray = Ray::new(o, d);
-        let tr = TriangleRay::new(&ray);
-        self.bvh.any_hit_slots(&ray, t_max, |slot, _, t| {
-            intersect_triangle(&tr, &self.slots[slot], t).is_some()
-        })
+        self.occluded_on(SimdPath::auto(), o, d, t_max)
+    }
+
+    /// [`TriangleAccel::occluded`] on a given SIMD path.
+    pub fn occluded_on(&self, path: SimdPath, o: Vec3, d: Vec3, t_max: f32) -> bool {
+        self.bvh
+            .any(path, &Ray::new(o, d), t_max, |_, _, _, _| None)
     }
 
     /// [`TriangleAccel::intersect`] by testing every face in index order (for tests).
     pub fn intersect_brute_force(&self, o: Vec3, d: Vec3, t_max: f32) -> Option<TriangleHit> {
         let ray = Ray::new(o, d);
         let tr = TriangleRay::new(&ray);
-        let prims = self.bvh.prim_indices();
-        let mut by_face: Vec<usize> = (0..self.slots.len()).collect();
-        by_face.sort_unstable_by_key(|&s| prims[s]);
         let mut best: Option<TriangleHit> = None;
-        for s in by_face {
-            if let Some((t, b)) = intersect_triangle(&tr, &self.slots[s], t_max)
+        for (f, prim) in self.bvh.primitives() {
+            let Prim::Triangle(tri) = prim else { continue };
+            if let Some((t, b)) = intersect_triangle(&tr, &tri, t_max)
                 && best.is_none_or(|h| t < h.t)
             {
                 best = Some(TriangleHit {
                     t,
-                    face: prims[s],
+                    face: f,
                     u: b[1],
                     v: b[2],
                 });

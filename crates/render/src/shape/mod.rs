@@ -27,7 +27,7 @@
 
 mod analytic;
 mod mesh;
-mod triangle;
+pub(crate) mod triangle;
 
 pub use mesh::TriangleMesh;
 pub use triangle::{TriangleRay, intersect_triangle};

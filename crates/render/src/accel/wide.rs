@@ -1,0 +1,725 @@
+//! A 4-wide BVH: the binned-SAH binary tree of [`super::bvh`] collapsed so that every node holds up to
+//! four children, their boxes stored structure-of-arrays so one SIMD instruction tests all four, and
+//! leaves holding triangles in packets of four, also structure-of-arrays, tested four at once.
+//!
+//! * **Collapse** (as in Embree's BVH4 and Wald et al. 2008, "Getting rid of packets"): a wide node takes
+//!   the binary node's two children and repeatedly opens the child of largest surface area until it has
+//!   four; subtrees of at most [`LEAF_TRIANGLES`] primitives become one leaf, so most leaves are one
+//!   full packet.
+//! * **Leaves**: a range of [`Packet`]s, triangle packets first, then packets of "other" primitives
+//!   (analytic shapes, and anything else a caller intersects itself), which the traversal hands to the
+//!   caller's closure one primitive at a time with the primitive's id and a 32-bit payload.
+//! * **Traversal**: one core ([`WideBvh::closest`] / [`WideBvh::any`] are its two instances) with an
+//!   explicit stack; the children hit are visited nearest first and stack entries beyond the closest
+//!   hit so far are skipped. Box tests are conservative: the far distance is enlarged by 1 + 2γ(3)
+//!   (pbrt-v4 §6.1.2), so rounding never culls a grazed box and rays through shared edges find a
+//!   triangle. Ties at exactly equal `t` go to the lowest primitive id, whatever the tree's order.
+//! * **Paths** ([`SimdPath`]): the same generic code on [`Scalar4`] lanes (portable) or SSE2 registers
+//!   (x86-64, optionally with AVX2 encoding). The triangle test repeats the scalar watertight test's
+//!   operations in the same order, so every path returns the same bits.
+
+use std::mem::MaybeUninit;
+
+use glam::Vec3;
+
+use super::bvh::Bvh;
+use super::simd::{Lanes, Mask, Scalar4, SimdPath};
+use crate::core::{Aabb, Ray, gamma, next_float_up};
+use crate::shape::TriangleRay;
+use crate::shape::triangle::edge64;
+
+/// Subtrees with at most this many primitives become one leaf (one packet of triangles).
+pub const LEAF_TRIANGLES: usize = 4;
+/// Traversal stack size: the tree is at most as deep as the binary one (depth below 64) and each node
+/// pushes at most three children.
+const STACK_SIZE: usize = 3 * 64 + 1;
+const FAR_SCALE: f32 = 1.0 + 2.0 * gamma(3);
+/// `meta` bit of a leaf child.
+const LEAF: u32 = 1 << 31;
+/// An unused packet lane of an "other" packet.
+const NO_PRIM: u32 = u32::MAX;
+
+/// A primitive as the builder sees it.
+#[derive(Clone, Copy, Debug)]
+pub enum Prim {
+    /// A triangle, tested by the BVH itself.
+    Triangle([Vec3; 3]),
+    /// Anything else: the traversal calls back with the primitive's id and this payload.
+    Other(u32),
+}
+
+/// A wide node: four child boxes in structure-of-arrays form and the children. 128 bytes, two cache
+/// lines.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+pub struct Node4 {
+    /// `b[a][i]`: lower bound on axis `a` (0–2) and upper bound on axis `a − 3` (3–5) of child `i`.
+    /// Unused children have the empty box (+∞ lower, −∞ upper), which no ray hits.
+    b: [[f32; 4]; 6],
+    /// Interior child: its node index. Leaf child: its first packet.
+    child: [u32; 4],
+    /// 0 for an interior child; for a leaf `LEAF | triangle packets | other packets << 16`.
+    meta: [u32; 4],
+}
+
+impl Node4 {
+    fn empty() -> Node4 {
+        Node4 {
+            b: [
+                [f32::INFINITY; 4],
+                [f32::INFINITY; 4],
+                [f32::INFINITY; 4],
+                [f32::NEG_INFINITY; 4],
+                [f32::NEG_INFINITY; 4],
+                [f32::NEG_INFINITY; 4],
+            ],
+            child: [0; 4],
+            meta: [0; 4],
+        }
+    }
+}
+
+/// Four triangles in structure-of-arrays form (`v[3 * vertex + axis][lane]`) and their primitive ids;
+/// lanes beyond the leaf's triangles repeat its last one. In a packet of other primitives `ids` holds
+/// their ids (unused lanes [`NO_PRIM`]) and `v[0]` their payloads' bits. 160 bytes.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
+pub struct Packet {
+    v: [[f32; 4]; 9],
+    ids: [u32; 4],
+}
+
+impl Packet {
+    /// Vertices of the triangle in `lane`.
+    #[inline]
+    pub fn triangle(&self, lane: usize) -> [Vec3; 3] {
+        std::array::from_fn(|k| {
+            Vec3::new(
+                self.v[3 * k][lane],
+                self.v[3 * k + 1][lane],
+                self.v[3 * k + 2][lane],
+            )
+        })
+    }
+
+    /// Primitive id of `lane`.
+    #[inline]
+    pub fn id(&self, lane: usize) -> u32 {
+        self.ids[lane]
+    }
+}
+
+/// What the closest-hit traversal found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Found {
+    /// Hit distance.
+    pub t: f32,
+    /// Primitive id.
+    pub prim: u32,
+    /// Where: a triangle (its packet and lane) or another primitive (its payload).
+    pub kind: FoundKind,
+}
+
+/// Where a hit primitive lives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FoundKind {
+    /// Lane `lane` of packet `packet` ([`WideBvh::packet`]).
+    Triangle {
+        /// Packet index.
+        packet: u32,
+        /// Lane in the packet.
+        lane: u8,
+    },
+    /// An [`Prim::Other`] primitive, with its payload.
+    Other(u32),
+}
+
+/// A 4-wide BVH over triangles and other primitives.
+#[derive(Clone, Debug, Default)]
+pub struct WideBvh {
+    /// Node 0 is the root (absent for an empty tree).
+    nodes: Vec<Node4>,
+    packets: Vec<Packet>,
+    bounds: Aabb,
+    prims: usize,
+}
+
+/// Per-ray constants of the box test.
+#[derive(Clone, Copy)]
+struct BoxRay<L> {
+    o: [L; 3],
+    inv: [L; 3],
+    /// Row of `Node4::b` holding the near (`near[a]`) and far (`near[a] ± 3`) plane of axis `a`.
+    near: [usize; 3],
+    far: [usize; 3],
+}
+
+impl<L: Lanes> BoxRay<L> {
+    #[inline(always)]
+    fn new(ray: &Ray) -> Self {
+        // Zero (or denormal) direction components would give 1/d = ±∞ and 0·∞ = NaN on slab
+        // boundaries; ±f32::MAX keeps every product a number with the right sign.
+        let inv = |d: f32| {
+            let r = 1.0 / d;
+            if r.is_finite() {
+                r
+            } else {
+                f32::MAX.copysign(d)
+            }
+        };
+        let inv = [inv(ray.d.x), inv(ray.d.y), inv(ray.d.z)];
+        let near: [usize; 3] = std::array::from_fn(|a| if inv[a] >= 0.0 { a } else { a + 3 });
+        BoxRay {
+            o: [L::splat(ray.o.x), L::splat(ray.o.y), L::splat(ray.o.z)],
+            inv: inv.map(L::splat),
+            near,
+            far: std::array::from_fn(|a| if near[a] == a { a + 3 } else { a }),
+        }
+    }
+
+    /// Lanes whose box is entered within `[0, t_max]`, and the entry distances.
+    #[inline(always)]
+    fn hit(&self, n: &Node4, t_max: f32) -> (u32, L) {
+        let t = |row: usize, a: usize| (L::load(&n.b[row]) - self.o[a]) * self.inv[a];
+        let t_near = t(self.near[0], 0)
+            .max(t(self.near[1], 1))
+            .max(t(self.near[2], 2))
+            .max(L::splat(0.0));
+        let t_far = t(self.far[0], 0)
+            .min(t(self.far[1], 1))
+            .min(t(self.far[2], 2));
+        // pbrt-v4: enlarge the far distance by 1 + 2γ(3) so rounding never culls a grazed box.
+        let t_far = (t_far * L::splat(FAR_SCALE)).min(L::splat(t_max));
+        (t_near.le(t_far).bits(), t_near)
+    }
+}
+
+/// Per-ray constants of the packet triangle test: [`TriangleRay`] with the permutation applied to the
+/// origin.
+#[derive(Clone, Copy)]
+struct TriRay<L> {
+    o: [L; 3],
+    k: [usize; 3],
+    s: [L; 3],
+}
+
+impl<L: Lanes> TriRay<L> {
+    #[inline(always)]
+    fn new(r: &TriangleRay) -> Self {
+        TriRay {
+            o: [L::splat(r.o.x), L::splat(r.o.y), L::splat(r.o.z)],
+            k: r.k,
+            s: r.s.map(L::splat),
+        }
+    }
+}
+
+/// The watertight test ([`crate::shape::intersect_triangle`]) on four triangles at once, with the same
+/// operations in the same order: lanes hit with `0 < t < t_max`, and their `t`.
+#[inline(always)]
+fn intersect4<L: Lanes>(r: &TriRay<L>, p: &Packet, t_max: f32) -> (u32, L) {
+    let [kx, ky, kz] = r.k;
+    let tr = |v: usize| {
+        let q = |a: usize| L::load(&p.v[3 * v + a]) - r.o[a];
+        let c = q(kz);
+        (q(kx) + r.s[0] * c, q(ky) + r.s[1] * c, r.s[2] * c)
+    };
+    let (p0x, p0y, z0) = tr(0);
+    let (p1x, p1y, z1) = tr(1);
+    let (p2x, p2y, z2) = tr(2);
+    let mut e0 = p1x * p2y - p1y * p2x;
+    let mut e1 = p2x * p0y - p2y * p0x;
+    let mut e2 = p0x * p1y - p0y * p1x;
+    let zero = L::splat(0.0);
+    let exact = (e0.eq(zero) | e1.eq(zero) | e2.eq(zero)).bits();
+    if exact != 0 {
+        // Rare: an edge function rounded to zero; redo those lanes in double precision.
+        let (mut a0, mut a1, mut a2) = (e0.to_array(), e1.to_array(), e2.to_array());
+        let (x0, y0) = (p0x.to_array(), p0y.to_array());
+        let (x1, y1) = (p1x.to_array(), p1y.to_array());
+        let (x2, y2) = (p2x.to_array(), p2y.to_array());
+        for i in 0..4 {
+            if exact & (1 << i) != 0 {
+                a0[i] = edge64(x1[i], y1[i], x2[i], y2[i]);
+                a1[i] = edge64(x2[i], y2[i], x0[i], y0[i]);
+                a2[i] = edge64(x0[i], y0[i], x1[i], y1[i]);
+            }
+        }
+        (e0, e1, e2) = (L::load(&a0), L::load(&a1), L::load(&a2));
+    }
+    let mut fail =
+        (e0.lt(zero) | e1.lt(zero) | e2.lt(zero)) & (e0.gt(zero) | e1.gt(zero) | e2.gt(zero));
+    let det = e0 + e1 + e2;
+    fail = fail | det.eq(zero);
+    let t_scaled = e0 * z0 + e1 * z1 + e2 * z2;
+    let bound = L::splat(t_max) * det;
+    fail = fail | (det.lt(zero) & (t_scaled.ge(zero) | t_scaled.lt(bound)));
+    fail = fail | (det.gt(zero) & (t_scaled.le(zero) | t_scaled.gt(bound)));
+    if fail.bits() == 0xF {
+        return (0, zero);
+    }
+    let inv_det = L::splat(1.0) / det;
+    let t = t_scaled * inv_det;
+    // pbrt-v4: conservative bound on the error of t (see the scalar test).
+    let max_zt = z0.abs().max(z1.abs()).max(z2.abs());
+    let delta_z = L::splat(gamma(3)) * max_zt;
+    let max_xt = p0x.abs().max(p1x.abs()).max(p2x.abs());
+    let max_yt = p0y.abs().max(p1y.abs()).max(p2y.abs());
+    let delta_x = L::splat(gamma(5)) * (max_xt + max_zt);
+    let delta_y = L::splat(gamma(5)) * (max_yt + max_zt);
+    let delta_e = L::splat(2.0)
+        * (L::splat(gamma(2)) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+    let max_e = e0.abs().max(e1.abs()).max(e2.abs());
+    let delta_t = L::splat(3.0)
+        * (L::splat(gamma(3)) * max_e * max_zt + delta_e * max_zt + delta_z * max_e)
+        * inv_det.abs();
+    fail = fail | t.le(delta_t) | t.ge(L::splat(t_max));
+    ((!fail).bits(), t)
+}
+
+#[derive(Clone, Copy)]
+struct Entry {
+    child: u32,
+    meta: u32,
+    t: f32,
+}
+
+impl WideBvh {
+    /// Build over primitives given by their bounds (`prim(i)` says what primitive `i` is). The binary
+    /// SAH build runs in parallel (feature `parallel`); the collapse is one linear pass.
+    pub fn build(bounds: &[Aabb], prim: impl Fn(u32) -> Prim) -> WideBvh {
+        let centroids: Vec<Vec3> = bounds.iter().map(Aabb::centroid).collect();
+        let bin = Bvh::build(bounds, &centroids);
+        drop(centroids);
+        if bounds.is_empty() {
+            return WideBvh::default();
+        }
+        // Per binary node: first slot and primitive count of its subtree (children follow parents).
+        let n = bin.node_count();
+        let mut first = vec![0u32; n];
+        let mut count = vec![0u32; n];
+        for i in (0..n).rev() {
+            let node = bin.node(i);
+            if i == 1 {
+                continue; // the unused slot beside the root
+            }
+            if node.is_leaf() {
+                (first[i], count[i]) = (node.offset, node.count);
+            } else {
+                let c = node.offset as usize;
+                (first[i], count[i]) = (first[c], count[c] + count[c + 1]);
+            }
+        }
+        let mut w = WideBvh {
+            nodes: Vec::with_capacity(bounds.len() / 4 + 1),
+            packets: Vec::with_capacity(bounds.len() / 3 + 1),
+            bounds: bin.bounds(),
+            prims: bounds.len(),
+        };
+        let ctx = Collapse {
+            bin: &bin,
+            first: &first,
+            count: &count,
+            prim: &prim,
+        };
+        if bin.node(0).is_leaf() || count[0] as usize <= LEAF_TRIANGLES {
+            // A root that is a leaf: one wide node with one leaf child.
+            w.nodes.push(Node4::empty());
+            w.set_child(0, 0, &ctx, 0);
+        } else {
+            ctx.collapse(&mut w, 0);
+        }
+        w.nodes.shrink_to_fit();
+        w.packets.shrink_to_fit();
+        w
+    }
+
+    fn set_child(
+        &mut self,
+        node: usize,
+        lane: usize,
+        ctx: &Collapse<impl Fn(u32) -> Prim>,
+        b: usize,
+    ) {
+        let bb = ctx.bin.node(b).bounds();
+        for a in 0..3 {
+            self.nodes[node].b[a][lane] = bb.min[a];
+            self.nodes[node].b[a + 3][lane] = bb.max[a];
+        }
+        let leaf = ctx.bin.node(b).is_leaf() || ctx.count[b] as usize <= LEAF_TRIANGLES;
+        if leaf {
+            let start = self.packets.len() as u32;
+            let (tri, other) = ctx.leaf_packets(self, b);
+            self.nodes[node].child[lane] = start;
+            self.nodes[node].meta[lane] = LEAF | tri | other << 16;
+        } else {
+            let c = ctx.collapse(self, b);
+            self.nodes[node].child[lane] = c;
+            self.nodes[node].meta[lane] = 0;
+        }
+    }
+
+    /// Number of wide nodes.
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Number of leaves.
+    pub fn leaf_count(&self) -> usize {
+        self.nodes
+            .iter()
+            .flat_map(|n| n.meta)
+            .filter(|&m| m & LEAF != 0)
+            .count()
+    }
+
+    /// Every primitive stored in the leaves, once, in id order (for tests and diagnostics).
+    pub fn primitives(&self) -> Vec<(u32, Prim)> {
+        let mut v = Vec::with_capacity(self.prims);
+        for m_c in self
+            .nodes
+            .iter()
+            .flat_map(|n| n.meta.into_iter().zip(n.child))
+        {
+            let (meta, child) = m_c;
+            if meta & LEAF == 0 {
+                continue;
+            }
+            let start = child as usize;
+            let tris = (meta & 0xFFFF) as usize;
+            let others = ((meta >> 16) & 0x7FFF) as usize;
+            for p in &self.packets[start..start + tris] {
+                v.extend((0..4).map(|l| (p.ids[l], Prim::Triangle(p.triangle(l)))));
+            }
+            for p in &self.packets[start + tris..start + tris + others] {
+                v.extend(
+                    (0..4)
+                        .filter(|&l| p.ids[l] != NO_PRIM)
+                        .map(|l| (p.ids[l], Prim::Other(p.v[0][l].to_bits()))),
+                );
+            }
+        }
+        v.sort_unstable_by_key(|e| e.0);
+        v.dedup_by_key(|e| e.0);
+        v
+    }
+
+    /// Number of primitive packets (triangles and others).
+    pub fn packet_count(&self) -> usize {
+        self.packets.len()
+    }
+
+    /// Packet `i` (see [`FoundKind::Triangle`]).
+    #[inline]
+    pub fn packet(&self, i: u32) -> &Packet {
+        &self.packets[i as usize]
+    }
+
+    /// Number of primitives.
+    pub fn primitive_count(&self) -> usize {
+        self.prims
+    }
+
+    /// Bounds of everything (empty for an empty tree).
+    pub fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    /// Bytes of the nodes and packets (the triangles' vertices are stored in the packets).
+    pub fn memory_bytes(&self) -> usize {
+        self.nodes.len() * size_of::<Node4>() + self.packets.len() * size_of::<Packet>()
+    }
+
+    /// Closest hit with `0 < t < t_max` on `path` (an unavailable path runs [`SimdPath::Scalar`]).
+    /// `other(payload, prim, ray, t_bound)` intersects an [`Prim::Other`] primitive and returns its hit
+    /// distance if it is below `t_bound`. Among equal distances the lowest primitive id wins.
+    #[inline]
+    pub fn closest<F>(&self, path: SimdPath, ray: &Ray, t_max: f32, other: F) -> Option<Found>
+    where
+        F: FnMut(u32, u32, &Ray, f32) -> Option<f32>,
+    {
+        self.dispatch::<false, F>(path, ray, t_max, other)
+    }
+
+    /// Whether any primitive is hit with `0 < t < t_max` (shadow rays); `other` as for
+    /// [`WideBvh::closest`].
+    #[inline]
+    pub fn any<F>(&self, path: SimdPath, ray: &Ray, t_max: f32, other: F) -> bool
+    where
+        F: FnMut(u32, u32, &Ray, f32) -> Option<f32>,
+    {
+        self.dispatch::<true, F>(path, ray, t_max, other).is_some()
+    }
+
+    #[inline(always)]
+    fn dispatch<const ANY: bool, F>(
+        &self,
+        path: SimdPath,
+        ray: &Ray,
+        t_max: f32,
+        other: F,
+    ) -> Option<Found>
+    where
+        F: FnMut(u32, u32, &Ray, f32) -> Option<f32>,
+    {
+        if self.nodes.is_empty() {
+            return None;
+        }
+        match path {
+            #[cfg(target_arch = "x86_64")]
+            SimdPath::Avx2 if path.is_available() => {
+                // SAFETY: AVX2 was detected on this CPU (`is_available`).
+                unsafe { self.core_avx2::<ANY, F>(ray, t_max, other) }
+            }
+            #[cfg(any(
+                target_arch = "x86_64",
+                all(target_arch = "x86", target_feature = "sse2")
+            ))]
+            SimdPath::Sse2 | SimdPath::Avx2 => {
+                self.core::<ANY, super::simd::sse::Sse4, F>(ray, t_max, other)
+            }
+            _ => self.core::<ANY, Scalar4, F>(ray, t_max, other),
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn core_avx2<const ANY: bool, F>(&self, ray: &Ray, t_max: f32, other: F) -> Option<Found>
+    where
+        F: FnMut(u32, u32, &Ray, f32) -> Option<f32>,
+    {
+        self.core::<ANY, super::simd::sse::Sse4, F>(ray, t_max, other)
+    }
+
+    /// The one traversal loop for closest and any hit. With `ANY` the first hit ends it.
+    #[inline(always)]
+    fn core<const ANY: bool, L: Lanes, F>(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        mut other: F,
+    ) -> Option<Found>
+    where
+        F: FnMut(u32, u32, &Ray, f32) -> Option<f32>,
+    {
+        let nodes = &self.nodes[..];
+        let packets = &self.packets[..];
+        let br = BoxRay::<L>::new(ray);
+        let tr = TriRay::<L>::new(&TriangleRay::new(ray));
+        let mut best: Option<Found> = None;
+        let mut best_t = t_max;
+        // Uninitialised: zeroing ~2 KiB per ray would cost more than a shallow traversal.
+        let mut stack = [const { MaybeUninit::<Entry>::uninit() }; STACK_SIZE];
+        let mut sp = 0usize;
+        let mut cur = Entry {
+            child: 0,
+            meta: 0,
+            t: 0.0,
+        };
+        loop {
+            if cur.meta == 0 {
+                let node = &nodes[cur.child as usize];
+                let (mask, t_near) = br.hit(node, best_t);
+                if mask != 0 {
+                    let entry = |i: usize, t: f32| Entry {
+                        child: node.child[i],
+                        meta: node.meta[i],
+                        t,
+                    };
+                    let first = mask.trailing_zeros() as usize;
+                    let rest = mask & (mask - 1);
+                    if rest == 0 {
+                        cur = entry(first, 0.0);
+                        continue;
+                    }
+                    // Two to four children: push them farthest first, visit the nearest.
+                    let tn = t_near.to_array();
+                    let mut kids = [entry(0, 0.0); 4];
+                    let mut k = 0;
+                    let mut m = mask;
+                    while m != 0 {
+                        let i = m.trailing_zeros() as usize;
+                        m &= m - 1;
+                        // Insertion sort, descending t.
+                        let e = entry(i, tn[i]);
+                        let mut j = k;
+                        while j > 0 && kids[j - 1].t < e.t {
+                            kids[j] = kids[j - 1];
+                            j -= 1;
+                        }
+                        kids[j] = e;
+                        k += 1;
+                    }
+                    for e in &kids[..k - 1] {
+                        stack[sp].write(*e);
+                        sp += 1;
+                    }
+                    cur = kids[k - 1];
+                    continue;
+                }
+            } else {
+                let start = cur.child as usize;
+                let tris = (cur.meta & 0xFFFF) as usize;
+                let others = ((cur.meta >> 16) & 0x7FFF) as usize;
+                for (pi, p) in packets[start..start + tris].iter().enumerate() {
+                    // Up to the bound inclusive once something is hit, so an exact tie is seen.
+                    let bound = if best.is_some() {
+                        next_float_up(best_t)
+                    } else {
+                        best_t
+                    };
+                    let (mut m, t) = intersect4(&tr, p, bound);
+                    if m != 0 {
+                        let t = t.to_array();
+                        while m != 0 {
+                            let lane = m.trailing_zeros() as usize;
+                            m &= m - 1;
+                            let (id, t) = (p.ids[lane], t[lane]);
+                            if ANY || best.is_none_or(|b| t < b.t || (t == b.t && id < b.prim)) {
+                                best_t = t;
+                                best = Some(Found {
+                                    t,
+                                    prim: id,
+                                    kind: FoundKind::Triangle {
+                                        packet: (start + pi) as u32,
+                                        lane: lane as u8,
+                                    },
+                                });
+                                if ANY {
+                                    return best;
+                                }
+                            }
+                        }
+                    }
+                }
+                for p in &packets[start + tris..start + tris + others] {
+                    for lane in 0..4 {
+                        let id = p.ids[lane];
+                        if id == NO_PRIM {
+                            break;
+                        }
+                        let bound = if best.is_some() {
+                            next_float_up(best_t)
+                        } else {
+                            best_t
+                        };
+                        let payload = p.v[0][lane].to_bits();
+                        if let Some(t) = other(payload, id, ray, bound)
+                            && (ANY || best.is_none_or(|b| t < b.t || (t == b.t && id < b.prim)))
+                        {
+                            best_t = t;
+                            best = Some(Found {
+                                t,
+                                prim: id,
+                                kind: FoundKind::Other(payload),
+                            });
+                            if ANY {
+                                return best;
+                            }
+                        }
+                    }
+                }
+            }
+            // Pop the next entry that may still hold a hit at or before the closest so far.
+            loop {
+                if sp == 0 {
+                    return best;
+                }
+                sp -= 1;
+                // SAFETY: entries below `sp` were written above.
+                let e = unsafe { stack[sp].assume_init() };
+                if ANY || e.t <= best_t {
+                    cur = e;
+                    break;
+                }
+            }
+        }
+    }
+}
+
+struct Collapse<'a, P> {
+    bin: &'a Bvh,
+    first: &'a [u32],
+    count: &'a [u32],
+    prim: &'a P,
+}
+
+impl<P: Fn(u32) -> Prim> Collapse<'_, P> {
+    /// Whether binary node `b` becomes a leaf.
+    fn is_leaf(&self, b: usize) -> bool {
+        self.bin.node(b).is_leaf() || self.count[b] as usize <= LEAF_TRIANGLES
+    }
+
+    /// Wide node for the interior binary node `b`; returns its index.
+    fn collapse(&self, w: &mut WideBvh, b: usize) -> u32 {
+        let at = w.nodes.len();
+        w.nodes.push(Node4::empty());
+        let c = self.bin.node(b).offset as usize;
+        let mut kids = [c, c + 1, 0, 0];
+        let mut k = 2;
+        while k < 4 {
+            // Open the interior child of largest surface area.
+            let open = (0..k).filter(|&i| !self.is_leaf(kids[i])).max_by(|&i, &j| {
+                let a = self.bin.node(kids[i]).bounds().surface_area();
+                let b = self.bin.node(kids[j]).bounds().surface_area();
+                a.total_cmp(&b)
+            });
+            let Some(i) = open else { break };
+            let c = self.bin.node(kids[i]).offset as usize;
+            kids[i] = c;
+            kids[k] = c + 1;
+            k += 1;
+        }
+        for (lane, &kid) in kids[..k].iter().enumerate() {
+            w.set_child(at, lane, self, kid);
+        }
+        at as u32
+    }
+
+    /// Packets of the leaf for binary node `b`: (triangle packets, other packets).
+    fn leaf_packets(&self, w: &mut WideBvh, b: usize) -> (u32, u32) {
+        let slots = &self.bin.prim_indices()
+            [self.first[b] as usize..(self.first[b] + self.count[b]) as usize];
+        let mut tris: Vec<(u32, [Vec3; 3])> = Vec::new();
+        let mut others: Vec<(u32, u32)> = Vec::new();
+        for &id in slots {
+            match (self.prim)(id) {
+                Prim::Triangle(v) => tris.push((id, v)),
+                Prim::Other(payload) => others.push((id, payload)),
+            }
+        }
+        let (nt, no) = (tris.len().div_ceil(4), others.len().div_ceil(4));
+        assert!(
+            nt < 1 << 16 && no < 1 << 15,
+            "leaf too large for its packet counts"
+        );
+        for chunk in tris.chunks(4) {
+            let mut p = Packet {
+                v: [[0.0; 4]; 9],
+                ids: [0; 4],
+            };
+            for lane in 0..4 {
+                let (id, v) = chunk[lane.min(chunk.len() - 1)];
+                p.ids[lane] = id;
+                for (k, vert) in v.iter().enumerate() {
+                    for a in 0..3 {
+                        p.v[3 * k + a][lane] = vert[a];
+                    }
+                }
+            }
+            w.packets.push(p);
+        }
+        for chunk in others.chunks(4) {
+            let mut p = Packet {
+                v: [[0.0; 4]; 9],
+                ids: [NO_PRIM; 4],
+            };
+            for (lane, &(id, payload)) in chunk.iter().enumerate() {
+                p.ids[lane] = id;
+                p.v[0][lane] = f32::from_bits(payload);
+            }
+            w.packets.push(p);
+        }
+        (nt as u32, no as u32)
+    }
+}
