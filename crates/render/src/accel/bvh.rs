@@ -9,7 +9,7 @@
 //!   cache line, so each traversal step costs one cache miss; a leaf names a range of the primitive
 //!   index array; a subtree's primitives are one contiguous range of it.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 use crate::core::Aabb;
 
@@ -25,9 +25,18 @@ fn join<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
 pub const SAH_BINS: usize = 16;
 /// Largest leaf the builder makes (unless primitives cannot be separated at all).
 pub const MAX_LEAF_PRIMS: usize = 8;
-/// Relative cost of one node traversal step (two child box tests) against one primitive
-/// intersection; 2 measured best on a 1.3M-triangle mesh (1 gives 1.7 triangles per leaf).
-const TRAVERSAL_COST: f32 = 2.0;
+/// Relative cost of one node traversal step against one leaf packet test. Leaves are costed in
+/// packets of [`PACKET`] primitives (as Embree's SAH counts "blocks"), because the wide BVH tests a
+/// leaf's triangles four at a time: a leaf of 3 costs what a leaf of 4 costs.
+const TRAVERSAL_COST: f32 = 1.0;
+/// Primitives per leaf packet of the wide BVH.
+const PACKET: u32 = 4;
+
+/// SAH cost weight of `n` primitives in a leaf: the number of packets they fill.
+#[inline]
+fn blocks(n: u32) -> f32 {
+    n.div_ceil(PACKET) as f32
+}
 /// Subtrees with more primitives than this are built with `rayon::join`.
 const PARALLEL_THRESHOLD: usize = 4096;
 /// The builder caps tree depth below 64 (the wide traversal's stack is sized for it).
@@ -75,9 +84,53 @@ pub struct Bvh {
     prim_indices: Vec<u32>,
 }
 
-struct BuildInput<'a> {
-    bounds: &'a [Aabb],
-    centroids: &'a [Vec3],
+/// A box in SIMD registers (the builder's working form of [`Aabb`]).
+#[derive(Clone, Copy)]
+struct Box3A {
+    min: Vec3A,
+    max: Vec3A,
+}
+
+impl Box3A {
+    const EMPTY: Box3A = Box3A {
+        min: Vec3A::INFINITY,
+        max: Vec3A::NEG_INFINITY,
+    };
+
+    #[inline(always)]
+    fn union(self, o: Box3A) -> Box3A {
+        Box3A {
+            min: self.min.min(o.min),
+            max: self.max.max(o.max),
+        }
+    }
+
+    #[inline(always)]
+    fn grow(self, p: Vec3A) -> Box3A {
+        Box3A {
+            min: self.min.min(p),
+            max: self.max.max(p),
+        }
+    }
+
+    /// Surface area (0 for an empty box).
+    #[inline(always)]
+    fn area(self) -> f32 {
+        let d = (self.max - self.min).max(Vec3A::ZERO);
+        2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
+    }
+
+    fn aabb(self) -> Aabb {
+        Aabb {
+            min: self.min.into(),
+            max: self.max.into(),
+        }
+    }
+}
+
+struct BuildInput {
+    bounds: Vec<Box3A>,
+    centroids: Vec<Vec3A>,
 }
 
 enum TmpNode {
@@ -100,12 +153,6 @@ impl TmpNode {
     }
 }
 
-#[derive(Clone, Copy)]
-struct Bin {
-    bounds: Aabb,
-    count: u32,
-}
-
 impl Bvh {
     /// Build over primitives given by their bounds and centroids (same length). Primitive `i` is
     /// reported to traversal closures as id `i`.
@@ -124,8 +171,17 @@ impl Bvh {
         if prim_indices.is_empty() {
             return Bvh::default();
         }
-        let input = BuildInput { bounds, centroids };
-        let root = build_rec(&input, &mut prim_indices, 0, 0);
+        let input = BuildInput {
+            bounds: bounds
+                .iter()
+                .map(|b| Box3A {
+                    min: b.min.into(),
+                    max: b.max.into(),
+                })
+                .collect(),
+            centroids: centroids.iter().map(|&c| c.into()).collect(),
+        };
+        let root = build_rec(&input, &mut prim_indices, 0, 0, None);
         let mut pairs = Vec::with_capacity(bounds.len() / 2 + 1);
         pairs.push(NodePair([placeholder(); 2]));
         flatten(root, &mut pairs, 0);
@@ -169,7 +225,8 @@ impl Bvh {
         self.pairs.len() * size_of::<NodePair>() + self.prim_indices.len() * size_of::<u32>()
     }
 
-    /// Sum over nodes of surface area relative to the root (×1 for interior nodes, ×count for leaves):
+    /// Sum over nodes of surface area relative to the root (×[`TRAVERSAL_COST`] for interior nodes,
+    /// ×packets for leaves):
     /// the SAH cost of the tree, for diagnostics.
     pub fn sah_cost(&self) -> f32 {
         let root = self.bounds().surface_area();
@@ -181,7 +238,7 @@ impl Bvh {
             .map(|n| {
                 let a = n.bounds().surface_area() / root;
                 if n.is_leaf() {
-                    a * n.count as f32
+                    a * blocks(n.count)
                 } else {
                     a * TRAVERSAL_COST
                 }
@@ -225,16 +282,30 @@ fn flatten(tmp: TmpNode, pairs: &mut Vec<NodePair>, at: usize) {
     }
 }
 
-fn build_rec(input: &BuildInput, idx: &mut [u32], base: usize, depth: usize) -> TmpNode {
-    let n = idx.len();
-    let mut bounds = Aabb::empty();
-    let mut cbounds = Aabb::empty();
-    for &i in idx.iter() {
+/// Bounds and centroid bounds of `idx`'s primitives.
+fn range_bounds(input: &BuildInput, idx: &[u32]) -> (Box3A, Box3A) {
+    let mut bounds = Box3A::EMPTY;
+    let mut cbounds = Box3A::EMPTY;
+    for &i in idx {
         bounds = bounds.union(input.bounds[i as usize]);
         cbounds = cbounds.grow(input.centroids[i as usize]);
     }
-    let leaf = |bounds| TmpNode::Leaf {
-        bounds,
+    (bounds, cbounds)
+}
+
+/// Builds the subtree over `idx` (slots `base..`), whose bounds and centroid bounds are `bc` when the
+/// parent's binning already knows them.
+fn build_rec(
+    input: &BuildInput,
+    idx: &mut [u32],
+    base: usize,
+    depth: usize,
+    bc: Option<(Box3A, Box3A)>,
+) -> TmpNode {
+    let n = idx.len();
+    let (bounds, cbounds) = bc.unwrap_or_else(|| range_bounds(input, idx));
+    let leaf = |bounds: Box3A| TmpNode::Leaf {
+        bounds: bounds.aabb(),
         first: base as u32,
         count: n as u32,
     };
@@ -242,15 +313,24 @@ fn build_rec(input: &BuildInput, idx: &mut [u32], base: usize, depth: usize) -> 
         return leaf(bounds);
     }
 
-    let mid = match find_split(input, idx, bounds, cbounds) {
+    let (mid, sides) = match find_split(input, idx, bounds, cbounds) {
         Split::Leaf if n <= MAX_LEAF_PRIMS || depth >= MAX_DEPTH => return leaf(bounds),
-        Split::Leaf => n / 2,
-        Split::Bin { axis, bin } => {
+        Split::Leaf => (n / 2, None),
+        Split::Bin {
+            axis,
+            bin,
+            left,
+            right,
+        } => {
             let (lo, scale) = bin_params(cbounds, axis);
             let m = partition(idx, |i| {
                 bin_index(input.centroids[i as usize][axis], lo, scale) <= bin
             });
-            if m == 0 || m == n { n / 2 } else { m }
+            if m == 0 || m == n {
+                (n / 2, None)
+            } else {
+                (m, Some((left, right)))
+            }
         }
     };
     if depth >= MAX_DEPTH {
@@ -258,19 +338,23 @@ fn build_rec(input: &BuildInput, idx: &mut [u32], base: usize, depth: usize) -> 
         return leaf(bounds);
     }
     let (l, r) = idx.split_at_mut(mid);
+    let (lb, rb) = match sides {
+        Some((a, b)) => (Some(a), Some(b)),
+        None => (None, None),
+    };
     let (left, right) = if n > PARALLEL_THRESHOLD {
         join(
-            || build_rec(input, l, base, depth + 1),
-            || build_rec(input, r, base + mid, depth + 1),
+            || build_rec(input, l, base, depth + 1, lb),
+            || build_rec(input, r, base + mid, depth + 1, rb),
         )
     } else {
         (
-            build_rec(input, l, base, depth + 1),
-            build_rec(input, r, base + mid, depth + 1),
+            build_rec(input, l, base, depth + 1, lb),
+            build_rec(input, r, base + mid, depth + 1, rb),
         )
     };
     TmpNode::Interior {
-        bounds,
+        bounds: bounds.aabb(),
         children: Box::new([left, right]),
     }
 }
@@ -278,12 +362,17 @@ fn build_rec(input: &BuildInput, idx: &mut [u32], base: usize, depth: usize) -> 
 enum Split {
     /// No split beats a leaf (or centroids coincide).
     Leaf,
-    /// Split after `bin` on `axis`.
-    Bin { axis: usize, bin: usize },
+    /// Split after `bin` on `axis`; the two sides' bounds and centroid bounds.
+    Bin {
+        axis: usize,
+        bin: usize,
+        left: (Box3A, Box3A),
+        right: (Box3A, Box3A),
+    },
 }
 
 #[inline]
-fn bin_params(cbounds: Aabb, axis: usize) -> (f32, f32) {
+fn bin_params(cbounds: Box3A, axis: usize) -> (f32, f32) {
     let lo = cbounds.min[axis];
     let extent = cbounds.max[axis] - lo;
     let scale = if extent > 0.0 {
@@ -294,33 +383,55 @@ fn bin_params(cbounds: Aabb, axis: usize) -> (f32, f32) {
     (lo, scale)
 }
 
-#[inline]
+#[inline(always)]
 fn bin_index(c: f32, lo: f32, scale: f32) -> usize {
     // `as usize` saturates (NaN → 0), so this never indexes out of range.
     (((c - lo) * scale) as usize).min(SAH_BINS - 1)
 }
 
-fn find_split(input: &BuildInput, idx: &[u32], bounds: Aabb, cbounds: Aabb) -> Split {
-    let n = idx.len();
-    let empty = Bin {
-        bounds: Aabb::empty(),
+#[derive(Clone, Copy)]
+struct Bin {
+    bounds: Box3A,
+    cbounds: Box3A,
+    count: u32,
+}
+
+impl Bin {
+    const EMPTY: Bin = Bin {
+        bounds: Box3A::EMPTY,
+        cbounds: Box3A::EMPTY,
         count: 0,
     };
-    let mut bins = [[empty; SAH_BINS]; 3];
+
+    #[inline(always)]
+    fn add(&mut self, o: &Bin) {
+        self.bounds = self.bounds.union(o.bounds);
+        self.cbounds = self.cbounds.union(o.cbounds);
+        self.count += o.count;
+    }
+}
+
+fn find_split(input: &BuildInput, idx: &[u32], bounds: Box3A, cbounds: Box3A) -> Split {
+    let n = idx.len();
+    let mut bins = [[Bin::EMPTY; SAH_BINS]; 3];
     let params = [0, 1, 2].map(|a| bin_params(cbounds, a));
+    let lo = Vec3A::new(params[0].0, params[1].0, params[2].0);
+    let scale = Vec3A::new(params[0].1, params[1].1, params[2].1);
     for &i in idx {
         let c = input.centroids[i as usize];
         let b = input.bounds[i as usize];
+        // The same arithmetic as `bin_index`, three axes at once (axes of zero extent all land in
+        // bin 0 and are not evaluated).
+        let f = (c - lo) * scale;
         for a in 0..3 {
-            if params[a].1 > 0.0 {
-                let bin = &mut bins[a][bin_index(c[a], params[a].0, params[a].1)];
-                bin.count += 1;
-                bin.bounds = bin.bounds.union(b);
-            }
+            let bin = &mut bins[a][(f[a] as usize).min(SAH_BINS - 1)];
+            bin.count += 1;
+            bin.bounds = bin.bounds.union(b);
+            bin.cbounds = bin.cbounds.grow(c);
         }
     }
-    let area = bounds.surface_area();
-    let leaf_cost = n as f32;
+    let area = bounds.area();
+    let leaf_cost = blocks(n as u32);
     let mut best = (f32::INFINITY, 0, 0);
     for (a, bins) in bins.iter().enumerate() {
         if params[a].1 <= 0.0 {
@@ -328,21 +439,19 @@ fn find_split(input: &BuildInput, idx: &[u32], bounds: Aabb, cbounds: Aabb) -> S
         }
         // Right-to-left sweep: cost contributions of the right side for splits after bin i.
         let mut right_cost = [0.0f32; SAH_BINS];
-        let mut acc = empty;
+        let mut acc = Bin::EMPTY;
         for i in (1..SAH_BINS).rev() {
-            acc.bounds = acc.bounds.union(bins[i].bounds);
-            acc.count += bins[i].count;
-            right_cost[i - 1] = acc.count as f32 * acc.bounds.surface_area();
+            acc.add(&bins[i]);
+            right_cost[i - 1] = blocks(acc.count) * acc.bounds.area();
         }
-        let mut acc = empty;
+        let mut acc = Bin::EMPTY;
         for i in 0..SAH_BINS - 1 {
-            acc.bounds = acc.bounds.union(bins[i].bounds);
-            acc.count += bins[i].count;
+            acc.add(&bins[i]);
             if acc.count == 0 || acc.count as usize == n {
                 continue;
             }
             let cost = TRAVERSAL_COST
-                + (acc.count as f32 * acc.bounds.surface_area() + right_cost[i])
+                + (blocks(acc.count) * acc.bounds.area() + right_cost[i])
                     / area.max(f32::MIN_POSITIVE);
             if cost < best.0 {
                 best = (cost, a, i);
@@ -350,9 +459,15 @@ fn find_split(input: &BuildInput, idx: &[u32], bounds: Aabb, cbounds: Aabb) -> S
         }
     }
     if best.0.is_finite() && (best.0 < leaf_cost || n > MAX_LEAF_PRIMS) {
+        let (mut l, mut r) = (Bin::EMPTY, Bin::EMPTY);
+        for (i, b) in bins[best.1].iter().enumerate() {
+            if i <= best.2 { l.add(b) } else { r.add(b) }
+        }
         Split::Bin {
             axis: best.1,
             bin: best.2,
+            left: (l.bounds, l.cbounds),
+            right: (r.bounds, r.cbounds),
         }
     } else {
         Split::Leaf
