@@ -315,11 +315,19 @@ pub enum SimdPath {
     /// The SSE2 code compiled with AVX2 enabled (VEX encoding, three-operand forms; no FMA), when the
     /// CPU has it.
     Avx2,
+    /// The SSE2 code compiled with AVX-512 F and VL enabled (32 vector registers, so fewer spills; no
+    /// FMA), when the CPU has them.
+    Avx512,
 }
 
 impl SimdPath {
     /// Every path, fastest last.
-    pub const ALL: [SimdPath; 3] = [SimdPath::Scalar, SimdPath::Sse2, SimdPath::Avx2];
+    pub const ALL: [SimdPath; 4] = [
+        SimdPath::Scalar,
+        SimdPath::Sse2,
+        SimdPath::Avx2,
+        SimdPath::Avx512,
+    ];
 
     /// Whether this CPU can run the path.
     pub fn is_available(self) -> bool {
@@ -330,6 +338,7 @@ impl SimdPath {
                 all(target_arch = "x86", target_feature = "sse2")
             )),
             SimdPath::Avx2 => avx2_detected(),
+            SimdPath::Avx512 => avx512_detected(),
         }
     }
 
@@ -339,7 +348,7 @@ impl SimdPath {
     }
 
     /// The path used by default: the fastest available one, unless the environment variable
-    /// `SNELL_SIMD` names another (`scalar`, `sse2`, `avx2`; an unavailable or unknown name falls back
+    /// `SNELL_SIMD` names another (`scalar`, `sse2`, `avx2`, `avx512`; an unavailable or unknown name falls back
     /// to the fastest). Decided once per process.
     pub fn auto() -> SimdPath {
         static AUTO: OnceLock<SimdPath> = OnceLock::new();
@@ -360,6 +369,7 @@ impl SimdPath {
             SimdPath::Scalar => "scalar",
             SimdPath::Sse2 => "sse2",
             SimdPath::Avx2 => "avx2",
+            SimdPath::Avx512 => "avx512",
         }
     }
 }
@@ -372,4 +382,37 @@ fn avx2_detected() -> bool {
 #[cfg(not(target_arch = "x86_64"))]
 fn avx2_detected() -> bool {
     false
+}
+
+#[cfg(target_arch = "x86_64")]
+fn avx512_detected() -> bool {
+    std::arch::is_x86_feature_detected!("avx512f")
+        && std::arch::is_x86_feature_detected!("avx512vl")
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn avx512_detected() -> bool {
+    false
+}
+
+/// Hints the CPU to fetch the cache line at `p` (no effect on results; a no-op off x86).
+#[inline(always)]
+pub(crate) fn prefetch<T>(p: *const T) {
+    #[cfg(any(
+        target_arch = "x86_64",
+        all(target_arch = "x86", target_feature = "sse")
+    ))]
+    {
+        #[cfg(target_arch = "x86")]
+        use std::arch::x86::{_MM_HINT_T0, _mm_prefetch};
+        #[cfg(target_arch = "x86_64")]
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: a prefetch never faults, whatever the address; SSE is baseline here.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(p.cast::<i8>()) };
+    }
+    #[cfg(not(any(
+        target_arch = "x86_64",
+        all(target_arch = "x86", target_feature = "sse")
+    )))]
+    let _ = p;
 }

@@ -15,7 +15,8 @@
 //!   (pbrt-v4 §6.1.2), so rounding never culls a grazed box and rays through shared edges find a
 //!   triangle. Ties at exactly equal `t` go to the lowest primitive id, whatever the tree's order.
 //! * **Paths** ([`SimdPath`]): the same generic code on [`Scalar4`] lanes (portable) or SSE2 registers
-//!   (x86-64, optionally with AVX2 encoding). The triangle test repeats the scalar watertight test's
+//!   (x86-64, optionally compiled for AVX2 or AVX-512VL, which only changes the encoding and the
+//!   number of registers). The triangle test repeats the scalar watertight test's
 //!   operations in the same order, so every path returns the same bits.
 
 use std::mem::MaybeUninit;
@@ -23,7 +24,7 @@ use std::mem::MaybeUninit;
 use glam::Vec3;
 
 use super::bvh::Bvh;
-use super::simd::{Lanes, Mask, Scalar4, SimdPath};
+use super::simd::{Lanes, Mask, Scalar4, SimdPath, prefetch};
 use crate::core::{Aabb, Ray, gamma, next_float_up};
 use crate::shape::TriangleRay;
 use crate::shape::triangle::edge64;
@@ -467,6 +468,11 @@ impl WideBvh {
         }
         match path {
             #[cfg(target_arch = "x86_64")]
+            SimdPath::Avx512 if path.is_available() => {
+                // SAFETY: AVX-512 F and VL were detected on this CPU (`is_available`).
+                unsafe { self.core_avx512::<ANY, F>(ray, t_max, other) }
+            }
+            #[cfg(target_arch = "x86_64")]
             SimdPath::Avx2 if path.is_available() => {
                 // SAFETY: AVX2 was detected on this CPU (`is_available`).
                 unsafe { self.core_avx2::<ANY, F>(ray, t_max, other) }
@@ -475,16 +481,48 @@ impl WideBvh {
                 target_arch = "x86_64",
                 all(target_arch = "x86", target_feature = "sse2")
             ))]
-            SimdPath::Sse2 | SimdPath::Avx2 => {
+            SimdPath::Sse2 | SimdPath::Avx2 | SimdPath::Avx512 => {
                 self.core::<ANY, super::simd::sse::Sse4, F>(ray, t_max, other)
             }
             _ => self.core::<ANY, Scalar4, F>(ray, t_max, other),
         }
     }
 
+    /// Prefetches the first bytes of a child: a node's two cache lines, or a leaf's first packet.
+    #[inline(always)]
+    fn prefetch_child(&self, child: u32, meta: u32) {
+        if meta == 0 {
+            let p = self
+                .nodes
+                .as_ptr()
+                .wrapping_add(child as usize)
+                .cast::<u8>();
+            prefetch(p);
+            prefetch(p.wrapping_add(64));
+        } else {
+            let p = self
+                .packets
+                .as_ptr()
+                .wrapping_add(child as usize)
+                .cast::<u8>();
+            prefetch(p);
+            prefetch(p.wrapping_add(64));
+            prefetch(p.wrapping_add(128));
+        }
+    }
+
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn core_avx2<const ANY: bool, F>(&self, ray: &Ray, t_max: f32, other: F) -> Option<Found>
+    where
+        F: FnMut(u32, u32, &Ray, f32) -> Option<f32>,
+    {
+        self.core::<ANY, super::simd::sse::Sse4, F>(ray, t_max, other)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512vl")]
+    fn core_avx512<const ANY: bool, F>(&self, ray: &Ray, t_max: f32, other: F) -> Option<Found>
     where
         F: FnMut(u32, u32, &Ray, f32) -> Option<f32>,
     {
@@ -532,7 +570,14 @@ impl WideBvh {
                         cur = entry(first, 0.0);
                         continue;
                     }
-                    // Two to four children: push them farthest first, visit the nearest.
+                    // Two to four children: fetch them all at once (overlapping the cache misses),
+                    // push them farthest first, visit the nearest.
+                    let mut m = mask;
+                    while m != 0 {
+                        let i = m.trailing_zeros() as usize;
+                        m &= m - 1;
+                        self.prefetch_child(node.child[i], node.meta[i]);
+                    }
                     let tn = t_near.to_array();
                     let mut kids = [entry(0, 0.0); 4];
                     let mut k = 0;
