@@ -128,9 +128,14 @@ impl Box3A {
     }
 }
 
-struct BuildInput {
-    bounds: Vec<Box3A>,
-    centroids: Vec<Vec3A>,
+/// A primitive reference as the builder moves it: bounds, centroid and id together, so partitioning
+/// moves the data and every pass reads memory in order (an index array would make each pass gather
+/// scattered bounds, one cache miss per primitive per level). 64 bytes.
+#[derive(Clone, Copy)]
+struct PrimRef {
+    b: Box3A,
+    c: Vec3A,
+    id: u32,
 }
 
 enum TmpNode {
@@ -167,21 +172,25 @@ impl Bvh {
             "bounds and centroids differ in length"
         );
         assert!(bounds.len() <= u32::MAX as usize, "too many primitives");
-        let mut prim_indices: Vec<u32> = (0..bounds.len() as u32).collect();
-        if prim_indices.is_empty() {
+        if bounds.is_empty() {
             return Bvh::default();
         }
-        let input = BuildInput {
-            bounds: bounds
-                .iter()
-                .map(|b| Box3A {
+        let mut refs: Vec<PrimRef> = bounds
+            .iter()
+            .zip(centroids)
+            .enumerate()
+            .map(|(i, (b, &c))| PrimRef {
+                b: Box3A {
                     min: b.min.into(),
                     max: b.max.into(),
-                })
-                .collect(),
-            centroids: centroids.iter().map(|&c| c.into()).collect(),
-        };
-        let root = build_rec(&input, &mut prim_indices, 0, 0, None);
+                },
+                c: c.into(),
+                id: i as u32,
+            })
+            .collect();
+        let root = build_rec(&mut refs, 0, 0, None);
+        let prim_indices: Vec<u32> = refs.iter().map(|r| r.id).collect();
+        drop(refs);
         let mut pairs = Vec::with_capacity(bounds.len() / 2 + 1);
         pairs.push(NodePair([placeholder(); 2]));
         flatten(root, &mut pairs, 0);
@@ -282,28 +291,27 @@ fn flatten(tmp: TmpNode, pairs: &mut Vec<NodePair>, at: usize) {
     }
 }
 
-/// Bounds and centroid bounds of `idx`'s primitives.
-fn range_bounds(input: &BuildInput, idx: &[u32]) -> (Box3A, Box3A) {
+/// Bounds and centroid bounds of `refs`.
+fn range_bounds(refs: &[PrimRef]) -> (Box3A, Box3A) {
     let mut bounds = Box3A::EMPTY;
     let mut cbounds = Box3A::EMPTY;
-    for &i in idx {
-        bounds = bounds.union(input.bounds[i as usize]);
-        cbounds = cbounds.grow(input.centroids[i as usize]);
+    for r in refs {
+        bounds = bounds.union(r.b);
+        cbounds = cbounds.grow(r.c);
     }
     (bounds, cbounds)
 }
 
-/// Builds the subtree over `idx` (slots `base..`), whose bounds and centroid bounds are `bc` when the
+/// Builds the subtree over `refs` (slots `base..`), whose bounds and centroid bounds are `bc` when the
 /// parent's binning already knows them.
 fn build_rec(
-    input: &BuildInput,
-    idx: &mut [u32],
+    idx: &mut [PrimRef],
     base: usize,
     depth: usize,
     bc: Option<(Box3A, Box3A)>,
 ) -> TmpNode {
     let n = idx.len();
-    let (bounds, cbounds) = bc.unwrap_or_else(|| range_bounds(input, idx));
+    let (bounds, cbounds) = bc.unwrap_or_else(|| range_bounds(idx));
     let leaf = |bounds: Box3A| TmpNode::Leaf {
         bounds: bounds.aabb(),
         first: base as u32,
@@ -313,7 +321,7 @@ fn build_rec(
         return leaf(bounds);
     }
 
-    let (mid, sides) = match find_split(input, idx, bounds, cbounds) {
+    let (mid, sides) = match find_split(idx, bounds, cbounds) {
         Split::Leaf if n <= MAX_LEAF_PRIMS || depth >= MAX_DEPTH => return leaf(bounds),
         Split::Leaf => (n / 2, None),
         Split::Bin {
@@ -323,9 +331,7 @@ fn build_rec(
             right,
         } => {
             let (lo, scale) = bin_params(cbounds, axis);
-            let m = partition(idx, |i| {
-                bin_index(input.centroids[i as usize][axis], lo, scale) <= bin
-            });
+            let m = partition(idx, |r| bin_index(r.c[axis], lo, scale) <= bin);
             if m == 0 || m == n {
                 (n / 2, None)
             } else {
@@ -344,13 +350,13 @@ fn build_rec(
     };
     let (left, right) = if n > PARALLEL_THRESHOLD {
         join(
-            || build_rec(input, l, base, depth + 1, lb),
-            || build_rec(input, r, base + mid, depth + 1, rb),
+            || build_rec(l, base, depth + 1, lb),
+            || build_rec(r, base + mid, depth + 1, rb),
         )
     } else {
         (
-            build_rec(input, l, base, depth + 1, lb),
-            build_rec(input, r, base + mid, depth + 1, rb),
+            build_rec(l, base, depth + 1, lb),
+            build_rec(r, base + mid, depth + 1, rb),
         )
     };
     TmpNode::Interior {
@@ -411,15 +417,14 @@ impl Bin {
     }
 }
 
-fn find_split(input: &BuildInput, idx: &[u32], bounds: Box3A, cbounds: Box3A) -> Split {
+fn find_split(idx: &[PrimRef], bounds: Box3A, cbounds: Box3A) -> Split {
     let n = idx.len();
     let mut bins = [[Bin::EMPTY; SAH_BINS]; 3];
     let params = [0, 1, 2].map(|a| bin_params(cbounds, a));
     let lo = Vec3A::new(params[0].0, params[1].0, params[2].0);
     let scale = Vec3A::new(params[0].1, params[1].1, params[2].1);
-    for &i in idx {
-        let c = input.centroids[i as usize];
-        let b = input.bounds[i as usize];
+    for r in idx {
+        let (c, b) = (r.c, r.b);
         // The same arithmetic as `bin_index`, three axes at once (axes of zero extent all land in
         // bin 0 and are not evaluated).
         let f = (c - lo) * scale;
@@ -475,11 +480,11 @@ fn find_split(input: &BuildInput, idx: &[u32], bounds: Box3A, cbounds: Box3A) ->
 }
 
 /// Reorder `v` so the elements satisfying `pred` come first; returns their count.
-fn partition(v: &mut [u32], mut pred: impl FnMut(u32) -> bool) -> usize {
+fn partition<T>(v: &mut [T], mut pred: impl FnMut(&T) -> bool) -> usize {
     let mut i = 0;
     let mut j = v.len();
     while i < j {
-        if pred(v[i]) {
+        if pred(&v[i]) {
             i += 1;
         } else {
             j -= 1;

@@ -32,8 +32,12 @@ use crate::shape::triangle::edge64;
 /// Subtrees with at most this many primitives become one leaf (one packet of triangles).
 pub const LEAF_TRIANGLES: usize = 4;
 /// Traversal stack size: the tree is at most as deep as the binary one (depth below 64) and each node
-/// pushes at most three children.
-const STACK_SIZE: usize = 3 * 64 + 1;
+/// pushes at most `WIDTH − 1` children.
+const STACK_SIZE: usize = (WIDTH - 1) * 64 + 1;
+/// Children per node.
+pub const WIDTH: usize = 8;
+/// Four-lane groups per node.
+const GROUPS: usize = WIDTH / 4;
 const FAR_SCALE: f32 = 1.0 + 2.0 * gamma(3);
 /// `meta` bit of a leaf child.
 const LEAF: u32 = 1 << 31;
@@ -49,33 +53,30 @@ pub enum Prim {
     Other(u32),
 }
 
-/// A wide node: four child boxes in structure-of-arrays form and the children. 128 bytes, two cache
-/// lines.
+/// A wide node: [`WIDTH`] child boxes in structure-of-arrays form (groups of four lanes, one SIMD
+/// register each) and the children. 256 bytes for 8 children, four cache lines.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
-pub struct Node4 {
-    /// `b[a][i]`: lower bound on axis `a` (0–2) and upper bound on axis `a − 3` (3–5) of child `i`.
-    /// Unused children have the empty box (+∞ lower, −∞ upper), which no ray hits.
-    b: [[f32; 4]; 6],
+pub struct Node {
+    /// `b[a][g][l]`: lower bound on axis `a` (0–2) and upper bound on axis `a − 3` (3–5) of child
+    /// `4g + l`. Unused children have the empty box (+∞ lower, −∞ upper), which no ray hits.
+    b: [[[f32; 4]; GROUPS]; 6],
     /// Interior child: its node index. Leaf child: its first packet.
-    child: [u32; 4],
+    child: [u32; WIDTH],
     /// 0 for an interior child; for a leaf `LEAF | triangle packets | other packets << 16`.
-    meta: [u32; 4],
+    meta: [u32; WIDTH],
 }
 
-impl Node4 {
-    fn empty() -> Node4 {
-        Node4 {
-            b: [
-                [f32::INFINITY; 4],
-                [f32::INFINITY; 4],
-                [f32::INFINITY; 4],
-                [f32::NEG_INFINITY; 4],
-                [f32::NEG_INFINITY; 4],
-                [f32::NEG_INFINITY; 4],
-            ],
-            child: [0; 4],
-            meta: [0; 4],
+impl Node {
+    fn empty() -> Node {
+        let (lo, hi) = (
+            [[f32::INFINITY; 4]; GROUPS],
+            [[f32::NEG_INFINITY; 4]; GROUPS],
+        );
+        Node {
+            b: [lo, lo, lo, hi, hi, hi],
+            child: [0; WIDTH],
+            meta: [0; WIDTH],
         }
     }
 }
@@ -139,7 +140,7 @@ pub enum FoundKind {
 #[derive(Clone, Debug, Default)]
 pub struct WideBvh {
     /// Node 0 is the root (absent for an empty tree).
-    nodes: Vec<Node4>,
+    nodes: Vec<Node>,
     packets: Vec<Packet>,
     bounds: Aabb,
     prims: usize,
@@ -150,7 +151,7 @@ pub struct WideBvh {
 struct BoxRay<L> {
     o: [L; 3],
     inv: [L; 3],
-    /// Row of `Node4::b` holding the near (`near[a]`) and far (`near[a] ± 3`) plane of axis `a`.
+    /// Row of `Node::b` holding the near (`near[a]`) and far (`near[a] ± 3`) plane of axis `a`.
     near: [usize; 3],
     far: [usize; 3],
 }
@@ -178,10 +179,23 @@ impl<L: Lanes> BoxRay<L> {
         }
     }
 
-    /// Lanes whose box is entered within `[0, t_max]`, and the entry distances.
+    /// Children whose box is entered within `[0, t_max]` (bit mask), and the entry distances.
     #[inline(always)]
-    fn hit(&self, n: &Node4, t_max: f32) -> (u32, L) {
-        let t = |row: usize, a: usize| (L::load(&n.b[row]) - self.o[a]) * self.inv[a];
+    fn hit(&self, n: &Node, t_max: f32) -> (u32, [f32; WIDTH]) {
+        let mut mask = 0;
+        let mut t_near = [0.0; WIDTH];
+        for g in 0..GROUPS {
+            let (m, t) = self.hit4(n, g, t_max);
+            mask |= m << (4 * g);
+            t_near[4 * g..4 * g + 4].copy_from_slice(&t.to_array());
+        }
+        (mask, t_near)
+    }
+
+    /// [`BoxRay::hit`] for the children of group `g`.
+    #[inline(always)]
+    fn hit4(&self, n: &Node, g: usize, t_max: f32) -> (u32, L) {
+        let t = |row: usize, a: usize| (L::load(&n.b[row][g]) - self.o[a]) * self.inv[a];
         let t_near = t(self.near[0], 0)
             .max(t(self.near[1], 1))
             .max(t(self.near[2], 2))
@@ -325,7 +339,7 @@ impl WideBvh {
         };
         if bin.node(0).is_leaf() || count[0] as usize <= LEAF_TRIANGLES {
             // A root that is a leaf: one wide node with one leaf child.
-            w.nodes.push(Node4::empty());
+            w.nodes.push(Node::empty());
             w.set_child(0, 0, &ctx, 0);
         } else {
             ctx.collapse(&mut w, 0);
@@ -344,8 +358,8 @@ impl WideBvh {
     ) {
         let bb = ctx.bin.node(b).bounds();
         for a in 0..3 {
-            self.nodes[node].b[a][lane] = bb.min[a];
-            self.nodes[node].b[a + 3][lane] = bb.max[a];
+            self.nodes[node].b[a][lane / 4][lane % 4] = bb.min[a];
+            self.nodes[node].b[a + 3][lane / 4][lane % 4] = bb.max[a];
         }
         let leaf = ctx.bin.node(b).is_leaf() || ctx.count[b] as usize <= LEAF_TRIANGLES;
         if leaf {
@@ -428,7 +442,7 @@ impl WideBvh {
 
     /// Bytes of the nodes and packets (the triangles' vertices are stored in the packets).
     pub fn memory_bytes(&self) -> usize {
-        self.nodes.len() * size_of::<Node4>() + self.packets.len() * size_of::<Packet>()
+        self.nodes.len() * size_of::<Node>() + self.packets.len() * size_of::<Packet>()
     }
 
     /// Closest hit with `0 < t < t_max` on `path` (an unavailable path runs [`SimdPath::Scalar`]).
@@ -488,7 +502,7 @@ impl WideBvh {
         }
     }
 
-    /// Prefetches the first bytes of a child: a node's two cache lines, or a leaf's first packet.
+    /// Prefetches the first bytes of a child: a node's cache lines, or a leaf's first packet.
     #[inline(always)]
     fn prefetch_child(&self, child: u32, meta: u32) {
         if meta == 0 {
@@ -578,8 +592,8 @@ impl WideBvh {
                         m &= m - 1;
                         self.prefetch_child(node.child[i], node.meta[i]);
                     }
-                    let tn = t_near.to_array();
-                    let mut kids = [entry(0, 0.0); 4];
+                    let tn = t_near;
+                    let mut kids = [entry(0, 0.0); WIDTH];
                     let mut k = 0;
                     let mut m = mask;
                     while m != 0 {
@@ -698,11 +712,12 @@ impl<P: Fn(u32) -> Prim> Collapse<'_, P> {
     /// Wide node for the interior binary node `b`; returns its index.
     fn collapse(&self, w: &mut WideBvh, b: usize) -> u32 {
         let at = w.nodes.len();
-        w.nodes.push(Node4::empty());
+        w.nodes.push(Node::empty());
         let c = self.bin.node(b).offset as usize;
-        let mut kids = [c, c + 1, 0, 0];
+        let mut kids = [0; WIDTH];
+        (kids[0], kids[1]) = (c, c + 1);
         let mut k = 2;
-        while k < 4 {
+        while k < WIDTH {
             // Open the interior child of largest surface area.
             let open = (0..k).filter(|&i| !self.is_leaf(kids[i])).max_by(|&i, &j| {
                 let a = self.bin.node(kids[i]).bounds().surface_area();
