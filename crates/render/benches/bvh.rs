@@ -73,7 +73,7 @@ fn bench(c: &mut Criterion) {
     let leaves = bvh.leaf_count();
     let shape_bytes = tris * (12 + 4) + tris / 2 * 12; // indices + area CDF + vertices (V ≈ T/2)
     println!(
-        "bvh bench: {tris} triangles; Shape::mesh {:.0} ms; Geometry::new {:.0} ms; {} 4-wide nodes \
+        "bvh bench: {tris} triangles; Shape::mesh {:.0} ms; Geometry::new {:.0} ms; {} wide nodes \
          ({leaves} leaves, {:.2} tris/leaf, {} packets, {:.2} tris/packet); SIMD path {:?}",
         shape_time.as_secs_f64() * 1e3,
         geo_time.as_secs_f64() * 1e3,
@@ -86,7 +86,7 @@ fn bench(c: &mut Criterion) {
     println!(
         "bvh bench: bytes/triangle: nodes {:.1} + packets (with the vertex copies) {:.1} = {:.1} in the \
          accelerator; shape's own mesh arrays ≈ {:.1} more",
-        (bvh.node_count() * 128) as f64 / tris as f64,
+        (bvh.memory_bytes() - bvh.packet_count() * 160) as f64 / tris as f64,
         (bvh.packet_count() * 160) as f64 / tris as f64,
         geo.accel_memory_bytes() as f64 / tris as f64,
         shape_bytes as f64 / tris as f64

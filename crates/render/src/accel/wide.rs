@@ -1,10 +1,11 @@
-//! A 4-wide BVH: the binned-SAH binary tree of [`super::bvh`] collapsed so that every node holds up to
-//! four children, their boxes stored structure-of-arrays so one SIMD instruction tests all four, and
-//! leaves holding triangles in packets of four, also structure-of-arrays, tested four at once.
+//! A wide BVH ([`WIDTH`] = 4 children per node): the binned-SAH binary tree of [`super::bvh`] collapsed
+//! so that every node holds up to four children, their boxes stored structure-of-arrays so one SIMD
+//! instruction tests all four, and leaves holding triangles in packets of four, also
+//! structure-of-arrays, tested four at once.
 //!
 //! * **Collapse** (as in Embree's BVH4 and Wald et al. 2008, "Getting rid of packets"): a wide node takes
 //!   the binary node's two children and repeatedly opens the child of largest surface area until it has
-//!   four; subtrees of at most [`LEAF_TRIANGLES`] primitives become one leaf, so most leaves are one
+//!   [`WIDTH`]; subtrees of at most [`LEAF_TRIANGLES`] primitives become one leaf, so most leaves are one
 //!   full packet.
 //! * **Leaves**: a range of [`Packet`]s, triangle packets first, then packets of "other" primitives
 //!   (analytic shapes, and anything else a caller intersects itself), which the traversal hands to the
@@ -34,8 +35,9 @@ pub const LEAF_TRIANGLES: usize = 4;
 /// Traversal stack size: the tree is at most as deep as the binary one (depth below 64) and each node
 /// pushes at most `WIDTH − 1` children.
 const STACK_SIZE: usize = (WIDTH - 1) * 64 + 1;
-/// Children per node.
-pub const WIDTH: usize = 8;
+/// Children per node: 4 or 8 (a multiple of the four SIMD lanes). 8 measured no faster than 4 with
+/// four-lane registers (CPU-time ratio to Embree 0.67 against 0.69 at 1M triangles), so 4.
+pub const WIDTH: usize = 4;
 /// Four-lane groups per node.
 const GROUPS: usize = WIDTH / 4;
 const FAR_SCALE: f32 = 1.0 + 2.0 * gamma(3);
@@ -54,7 +56,7 @@ pub enum Prim {
 }
 
 /// A wide node: [`WIDTH`] child boxes in structure-of-arrays form (groups of four lanes, one SIMD
-/// register each) and the children. 256 bytes for 8 children, four cache lines.
+/// register each) and the children. 128 bytes (two cache lines) for 4 children, 256 for 8.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub struct Node {
