@@ -38,6 +38,10 @@ pub struct Geometry {
     others: Vec<Slot>,
 }
 
+/// A primitive as the brute-force reference reads it from the shapes: `(id, shape, local index,
+/// triangle vertices or None for an analytic shape)`.
+type ShapePrim = (u32, usize, usize, Option<[Vec3; 3]>);
+
 /// A primitive while building.
 enum BuildPrim {
     Triangle([Vec3; 3]),
@@ -181,8 +185,8 @@ impl Geometry {
         })
     }
 
-    /// Every primitive straight from the shapes, in id order: `(id, shape, local index, triangle)`.
-    fn shape_prims(&self) -> impl Iterator<Item = (u32, usize, usize, Option<[Vec3; 3]>)> + '_ {
+    /// Every primitive straight from the shapes, in id order.
+    fn shape_prims(&self) -> impl Iterator<Item = ShapePrim> + '_ {
         self.shapes.iter().enumerate().flat_map(move |(s, shape)| {
             let start = self.prim_start[s];
             let n = self.prim_start[s + 1] - start;
@@ -194,19 +198,19 @@ impl Geometry {
     /// tests).
     pub fn intersect_brute_force(&self, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
         let tr = TriangleRay::new(ray);
-        let mut best: Option<(u32, usize, usize, Option<[Vec3; 3]>, f32)> = None;
+        let mut best: Option<(ShapePrim, f32)> = None;
         for (prim, s, l, tri) in self.shape_prims() {
-            let bound = best.map_or(t_max, |b| b.4);
+            let bound = best.map_or(t_max, |b| b.1);
             let t = match tri {
                 Some(v) => intersect_triangle(&tr, &v, bound).map(|h| h.0),
                 None => self.shapes[s].intersect_analytic(ray, bound),
             };
             // Strictly closer only: in id order, the lowest id wins exact ties.
             if let Some(t) = t {
-                best = Some((prim, s, l, tri, t));
+                best = Some(((prim, s, l, tri), t));
             }
         }
-        let (prim, s, l, tri, _) = best?;
+        let ((prim, s, l, tri), _) = best?;
         let shape = &self.shapes[s];
         match tri {
             Some(v) => {
