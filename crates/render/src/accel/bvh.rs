@@ -1,8 +1,5 @@
-//! A bounding volume hierarchy over arbitrary primitives, built with a binned surface-area heuristic
-//! and traversed closest-first.
-//!
-//! The BVH knows only primitive bounds and centroids; intersection is a closure, so the same structure
-//! serves triangles, analytic shapes or anything else (see [`super::Geometry`]).
+//! The binary bounding volume hierarchy the wide BVH is collapsed from ([`super::wide`]), built with a
+//! binned surface-area heuristic over primitive bounds and centroids only.
 //!
 //! * **Build**: top-down, binned SAH (Wald 2007; pbrt-v4 §7.3.2) with [`SAH_BINS`] bins on all three
 //!   axes, leaf/split decided by the SAH cost, at most [`MAX_LEAF_PRIMS`] primitives per leaf. Large
@@ -10,14 +7,11 @@
 //! * **Layout**: one flat array of 32-byte [`BvhNode`]s in depth-first order; the two children of an
 //!   interior node are adjacent (`offset`, `offset + 1`, `offset` even) and share one 64-byte-aligned
 //!   cache line, so each traversal step costs one cache miss; a leaf names a range of the primitive
-//!   index array. Primitive data can be stored in that order ("slots") so leaves read memory contiguously.
-//! * **Traversal**: a fixed-size stack (no allocation per ray), precomputed inverse direction, both
-//!   children's boxes tested at their parent and the nearer visited first, stack entries skipped when
-//!   their entry distance lies beyond the closest hit found so far.
+//!   index array; a subtree's primitives are one contiguous range of it.
 
 use glam::{Vec3, Vec3A};
 
-use crate::core::{Aabb, Ray, gamma};
+use crate::core::Aabb;
 
 /// `rayon::join` with the `parallel` feature, else both closures in turn on this thread.
 #[cfg(feature = "parallel")]
@@ -31,16 +25,22 @@ fn join<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
 pub const SAH_BINS: usize = 16;
 /// Largest leaf the builder makes (unless primitives cannot be separated at all).
 pub const MAX_LEAF_PRIMS: usize = 8;
-/// Relative cost of one node traversal step (two child box tests) against one primitive
-/// intersection; 2 measured best on a 1.3M-triangle mesh (1 gives 1.7 triangles per leaf).
-const TRAVERSAL_COST: f32 = 2.0;
+/// Relative cost of one node traversal step against one leaf packet test. Leaves are costed in
+/// packets of [`PACKET`] primitives (as Embree's SAH counts "blocks"), because the wide BVH tests a
+/// leaf's triangles four at a time: a leaf of 3 costs what a leaf of 4 costs.
+const TRAVERSAL_COST: f32 = 1.0;
+/// Primitives per leaf packet of the wide BVH.
+const PACKET: u32 = 4;
+
+/// SAH cost weight of `n` primitives in a leaf: the number of packets they fill.
+#[inline]
+fn blocks(n: u32) -> f32 {
+    n.div_ceil(PACKET) as f32
+}
 /// Subtrees with more primitives than this are built with `rayon::join`.
 const PARALLEL_THRESHOLD: usize = 4096;
-/// Traversal stack depth. The builder caps tree depth below it.
-const STACK_SIZE: usize = 64;
-const MAX_DEPTH: usize = STACK_SIZE - 2;
-
-const FAR_SCALE: f32 = 1.0 + 2.0 * gamma(3);
+/// The builder caps tree depth below 64 (the wide traversal's stack is sized for it).
+const MAX_DEPTH: usize = 62;
 
 /// One node: bounds and either two adjacent children or a range of primitive slots. 32 bytes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -84,50 +84,58 @@ pub struct Bvh {
     prim_indices: Vec<u32>,
 }
 
-/// Per-ray data for the box tests, computed once per ray.
+/// A box in SIMD registers (the builder's working form of [`Aabb`]).
 #[derive(Clone, Copy)]
-struct RayBoxData {
-    o: Vec3A,
-    inv_d: Vec3A,
+struct Box3A {
+    min: Vec3A,
+    max: Vec3A,
 }
 
-impl RayBoxData {
-    #[inline]
-    fn new(ray: &Ray) -> Self {
-        // Zero (or denormal) direction components would give 1/d = ±∞ and 0·∞ = NaN on slab
-        // boundaries; ±f32::MAX keeps every product a number with the right sign.
-        let inv = |d: f32| {
-            let r = 1.0 / d;
-            if r.is_finite() {
-                r
-            } else {
-                f32::MAX.copysign(d)
-            }
-        };
-        RayBoxData {
-            o: Vec3A::from(ray.o),
-            inv_d: Vec3A::new(inv(ray.d.x), inv(ray.d.y), inv(ray.d.z)),
+impl Box3A {
+    const EMPTY: Box3A = Box3A {
+        min: Vec3A::INFINITY,
+        max: Vec3A::NEG_INFINITY,
+    };
+
+    #[inline(always)]
+    fn union(self, o: Box3A) -> Box3A {
+        Box3A {
+            min: self.min.min(o.min),
+            max: self.max.max(o.max),
         }
     }
 
-    /// Entry distance of the node's box within `[0, t_max]`, or `None`.
     #[inline(always)]
-    fn hit(&self, n: &BvhNode, t_max: f32) -> Option<f32> {
-        let t_lo = (Vec3A::from_array(n.min) - self.o) * self.inv_d;
-        let t_hi = (Vec3A::from_array(n.max) - self.o) * self.inv_d;
-        // No NaN can arise (finite inverse direction), so plain comparisons suffice.
-        let t_near = t_lo.min(t_hi).max_element();
-        let t_near = if t_near > 0.0 { t_near } else { 0.0 };
-        // pbrt-v4: enlarge the far distance by 1 + 2γ(3) so rounding never culls a grazed box.
-        let t_far = t_lo.max(t_hi).min_element() * FAR_SCALE;
-        let t_far = if t_far < t_max { t_far } else { t_max };
-        if t_near <= t_far { Some(t_near) } else { None }
+    fn grow(self, p: Vec3A) -> Box3A {
+        Box3A {
+            min: self.min.min(p),
+            max: self.max.max(p),
+        }
+    }
+
+    /// Surface area (0 for an empty box).
+    #[inline(always)]
+    fn area(self) -> f32 {
+        let d = (self.max - self.min).max(Vec3A::ZERO);
+        2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
+    }
+
+    fn aabb(self) -> Aabb {
+        Aabb {
+            min: self.min.into(),
+            max: self.max.into(),
+        }
     }
 }
 
-struct BuildInput<'a> {
-    bounds: &'a [Aabb],
-    centroids: &'a [Vec3],
+/// A primitive reference as the builder moves it: bounds, centroid and id together, so partitioning
+/// moves the data and every pass reads memory in order (an index array would make each pass gather
+/// scattered bounds, one cache miss per primitive per level). 64 bytes.
+#[derive(Clone, Copy)]
+struct PrimRef {
+    b: Box3A,
+    c: Vec3A,
+    id: u32,
 }
 
 enum TmpNode {
@@ -150,12 +158,6 @@ impl TmpNode {
     }
 }
 
-#[derive(Clone, Copy)]
-struct Bin {
-    bounds: Aabb,
-    count: u32,
-}
-
 impl Bvh {
     /// Build over primitives given by their bounds and centroids (same length). Primitive `i` is
     /// reported to traversal closures as id `i`.
@@ -170,12 +172,25 @@ impl Bvh {
             "bounds and centroids differ in length"
         );
         assert!(bounds.len() <= u32::MAX as usize, "too many primitives");
-        let mut prim_indices: Vec<u32> = (0..bounds.len() as u32).collect();
-        if prim_indices.is_empty() {
+        if bounds.is_empty() {
             return Bvh::default();
         }
-        let input = BuildInput { bounds, centroids };
-        let root = build_rec(&input, &mut prim_indices, 0, 0);
+        let mut refs: Vec<PrimRef> = bounds
+            .iter()
+            .zip(centroids)
+            .enumerate()
+            .map(|(i, (b, &c))| PrimRef {
+                b: Box3A {
+                    min: b.min.into(),
+                    max: b.max.into(),
+                },
+                c: c.into(),
+                id: i as u32,
+            })
+            .collect();
+        let root = build_rec(&mut refs, 0, 0, None);
+        let prim_indices: Vec<u32> = refs.iter().map(|r| r.id).collect();
+        drop(refs);
         let mut pairs = Vec::with_capacity(bounds.len() / 2 + 1);
         pairs.push(NodePair([placeholder(); 2]));
         flatten(root, &mut pairs, 0);
@@ -219,7 +234,8 @@ impl Bvh {
         self.pairs.len() * size_of::<NodePair>() + self.prim_indices.len() * size_of::<u32>()
     }
 
-    /// Sum over nodes of surface area relative to the root (×1 for interior nodes, ×count for leaves):
+    /// Sum over nodes of surface area relative to the root (×[`TRAVERSAL_COST`] for interior nodes,
+    /// ×packets for leaves):
     /// the SAH cost of the tree, for diagnostics.
     pub fn sah_cost(&self) -> f32 {
         let root = self.bounds().surface_area();
@@ -231,128 +247,12 @@ impl Bvh {
             .map(|n| {
                 let a = n.bounds().surface_area() / root;
                 if n.is_leaf() {
-                    a * n.count as f32
+                    a * blocks(n.count)
                 } else {
                     a * TRAVERSAL_COST
                 }
             })
             .sum()
-    }
-
-    /// Closest hit: `intersect(prim, ray, t_max)` returns the hit distance of primitive `prim` if it
-    /// is below `t_max`. Returns the closest primitive and its distance.
-    #[inline]
-    pub fn traverse<F>(&self, ray: &Ray, t_max: f32, mut intersect: F) -> Option<(u32, f32)>
-    where
-        F: FnMut(u32, &Ray, f32) -> Option<f32>,
-    {
-        let idx = &self.prim_indices;
-        self.traverse_slots(ray, t_max, |slot, r, t| intersect(idx[slot], r, t))
-            .map(|(slot, t)| (idx[slot], t))
-    }
-
-    /// As [`Bvh::traverse`], but the closure receives the *slot* (position in
-    /// [`Bvh::prim_indices`]), for callers that store primitive data in slot order.
-    #[inline]
-    pub fn traverse_slots<F>(&self, ray: &Ray, t_max: f32, intersect: F) -> Option<(usize, f32)>
-    where
-        F: FnMut(usize, &Ray, f32) -> Option<f32>,
-    {
-        self.traverse_core::<false, F>(ray, t_max, intersect)
-    }
-
-    /// Any hit within `t_max` (for shadow rays): stops at the first primitive for which
-    /// `hit(prim, ray, t_max)` is true.
-    #[inline]
-    pub fn any_hit<F>(&self, ray: &Ray, t_max: f32, mut hit: F) -> bool
-    where
-        F: FnMut(u32, &Ray, f32) -> bool,
-    {
-        let idx = &self.prim_indices;
-        self.any_hit_slots(ray, t_max, |slot, r, t| hit(idx[slot], r, t))
-    }
-
-    /// As [`Bvh::any_hit`], with slots instead of primitive ids.
-    #[inline]
-    pub fn any_hit_slots<F>(&self, ray: &Ray, t_max: f32, mut hit: F) -> bool
-    where
-        F: FnMut(usize, &Ray, f32) -> bool,
-    {
-        self.traverse_core::<true, _>(ray, t_max, |slot, r, t| hit(slot, r, t).then_some(t))
-            .is_some()
-    }
-
-    /// The one traversal loop for closest and any hit. `intersect(slot, ray, t)` returns the distance of
-    /// a hit closer than `t`. With `ANY` the first hit ends the traversal; otherwise the closest wins, the
-    /// nearer child is visited first and stack entries beyond the closest hit so far are skipped.
-    #[inline(always)]
-    fn traverse_core<const ANY: bool, F>(
-        &self,
-        ray: &Ray,
-        t_max: f32,
-        mut intersect: F,
-    ) -> Option<(usize, f32)>
-    where
-        F: FnMut(usize, &Ray, f32) -> Option<f32>,
-    {
-        let pairs = &self.pairs[..];
-        let root = &pairs.first()?.0[0];
-        let rd = RayBoxData::new(ray);
-        let mut best_t = t_max;
-        let mut best = None;
-        rd.hit(root, best_t)?;
-        let mut stack = [(0u32, 0f32); STACK_SIZE];
-        let mut sp = 0usize;
-        let mut node = root;
-        loop {
-            if node.count > 0 {
-                let first = node.offset as usize;
-                for slot in first..first + node.count as usize {
-                    match intersect(slot, ray, best_t) {
-                        Some(t) if ANY => return Some((slot, t)),
-                        Some(t) if t < best_t => {
-                            best_t = t;
-                            best = Some(slot);
-                        }
-                        _ => {}
-                    }
-                }
-            } else {
-                let c = node.offset as usize;
-                let [l, r] = &pairs[c >> 1].0;
-                match (rd.hit(l, best_t), rd.hit(r, best_t)) {
-                    (Some(tl), Some(tr)) => {
-                        let (near, far, t_far) = if tl <= tr { (l, c + 1, tr) } else { (r, c, tl) };
-                        stack[sp] = (far as u32, t_far);
-                        sp += 1;
-                        node = near;
-                        continue;
-                    }
-                    (Some(_), None) => {
-                        node = l;
-                        continue;
-                    }
-                    (None, Some(_)) => {
-                        node = r;
-                        continue;
-                    }
-                    (None, None) => {}
-                }
-            }
-            // Pop the next node whose entry distance still lies before the closest hit (always, for
-            // any-hit: best_t stays t_max).
-            loop {
-                if sp == 0 {
-                    return best.map(|s| (s, best_t));
-                }
-                sp -= 1;
-                let (n, t_enter) = stack[sp];
-                if ANY || t_enter <= best_t {
-                    node = &pairs[n as usize >> 1].0[n as usize & 1];
-                    break;
-                }
-            }
-        }
     }
 }
 
@@ -391,16 +291,29 @@ fn flatten(tmp: TmpNode, pairs: &mut Vec<NodePair>, at: usize) {
     }
 }
 
-fn build_rec(input: &BuildInput, idx: &mut [u32], base: usize, depth: usize) -> TmpNode {
-    let n = idx.len();
-    let mut bounds = Aabb::empty();
-    let mut cbounds = Aabb::empty();
-    for &i in idx.iter() {
-        bounds = bounds.union(input.bounds[i as usize]);
-        cbounds = cbounds.grow(input.centroids[i as usize]);
+/// Bounds and centroid bounds of `refs`.
+fn range_bounds(refs: &[PrimRef]) -> (Box3A, Box3A) {
+    let mut bounds = Box3A::EMPTY;
+    let mut cbounds = Box3A::EMPTY;
+    for r in refs {
+        bounds = bounds.union(r.b);
+        cbounds = cbounds.grow(r.c);
     }
-    let leaf = |bounds| TmpNode::Leaf {
-        bounds,
+    (bounds, cbounds)
+}
+
+/// Builds the subtree over `refs` (slots `base..`), whose bounds and centroid bounds are `bc` when the
+/// parent's binning already knows them.
+fn build_rec(
+    idx: &mut [PrimRef],
+    base: usize,
+    depth: usize,
+    bc: Option<(Box3A, Box3A)>,
+) -> TmpNode {
+    let n = idx.len();
+    let (bounds, cbounds) = bc.unwrap_or_else(|| range_bounds(idx));
+    let leaf = |bounds: Box3A| TmpNode::Leaf {
+        bounds: bounds.aabb(),
         first: base as u32,
         count: n as u32,
     };
@@ -408,15 +321,22 @@ fn build_rec(input: &BuildInput, idx: &mut [u32], base: usize, depth: usize) -> 
         return leaf(bounds);
     }
 
-    let mid = match find_split(input, idx, bounds, cbounds) {
+    let (mid, sides) = match find_split(idx, bounds, cbounds) {
         Split::Leaf if n <= MAX_LEAF_PRIMS || depth >= MAX_DEPTH => return leaf(bounds),
-        Split::Leaf => n / 2,
-        Split::Bin { axis, bin } => {
+        Split::Leaf => (n / 2, None),
+        Split::Bin {
+            axis,
+            bin,
+            left,
+            right,
+        } => {
             let (lo, scale) = bin_params(cbounds, axis);
-            let m = partition(idx, |i| {
-                bin_index(input.centroids[i as usize][axis], lo, scale) <= bin
-            });
-            if m == 0 || m == n { n / 2 } else { m }
+            let m = partition(idx, |r| bin_index(r.c[axis], lo, scale) <= bin);
+            if m == 0 || m == n {
+                (n / 2, None)
+            } else {
+                (m, Some((left, right)))
+            }
         }
     };
     if depth >= MAX_DEPTH {
@@ -424,19 +344,23 @@ fn build_rec(input: &BuildInput, idx: &mut [u32], base: usize, depth: usize) -> 
         return leaf(bounds);
     }
     let (l, r) = idx.split_at_mut(mid);
+    let (lb, rb) = match sides {
+        Some((a, b)) => (Some(a), Some(b)),
+        None => (None, None),
+    };
     let (left, right) = if n > PARALLEL_THRESHOLD {
         join(
-            || build_rec(input, l, base, depth + 1),
-            || build_rec(input, r, base + mid, depth + 1),
+            || build_rec(l, base, depth + 1, lb),
+            || build_rec(r, base + mid, depth + 1, rb),
         )
     } else {
         (
-            build_rec(input, l, base, depth + 1),
-            build_rec(input, r, base + mid, depth + 1),
+            build_rec(l, base, depth + 1, lb),
+            build_rec(r, base + mid, depth + 1, rb),
         )
     };
     TmpNode::Interior {
-        bounds,
+        bounds: bounds.aabb(),
         children: Box::new([left, right]),
     }
 }
@@ -444,12 +368,17 @@ fn build_rec(input: &BuildInput, idx: &mut [u32], base: usize, depth: usize) -> 
 enum Split {
     /// No split beats a leaf (or centroids coincide).
     Leaf,
-    /// Split after `bin` on `axis`.
-    Bin { axis: usize, bin: usize },
+    /// Split after `bin` on `axis`; the two sides' bounds and centroid bounds.
+    Bin {
+        axis: usize,
+        bin: usize,
+        left: (Box3A, Box3A),
+        right: (Box3A, Box3A),
+    },
 }
 
 #[inline]
-fn bin_params(cbounds: Aabb, axis: usize) -> (f32, f32) {
+fn bin_params(cbounds: Box3A, axis: usize) -> (f32, f32) {
     let lo = cbounds.min[axis];
     let extent = cbounds.max[axis] - lo;
     let scale = if extent > 0.0 {
@@ -460,33 +389,54 @@ fn bin_params(cbounds: Aabb, axis: usize) -> (f32, f32) {
     (lo, scale)
 }
 
-#[inline]
+#[inline(always)]
 fn bin_index(c: f32, lo: f32, scale: f32) -> usize {
     // `as usize` saturates (NaN → 0), so this never indexes out of range.
     (((c - lo) * scale) as usize).min(SAH_BINS - 1)
 }
 
-fn find_split(input: &BuildInput, idx: &[u32], bounds: Aabb, cbounds: Aabb) -> Split {
-    let n = idx.len();
-    let empty = Bin {
-        bounds: Aabb::empty(),
+#[derive(Clone, Copy)]
+struct Bin {
+    bounds: Box3A,
+    cbounds: Box3A,
+    count: u32,
+}
+
+impl Bin {
+    const EMPTY: Bin = Bin {
+        bounds: Box3A::EMPTY,
+        cbounds: Box3A::EMPTY,
         count: 0,
     };
-    let mut bins = [[empty; SAH_BINS]; 3];
+
+    #[inline(always)]
+    fn add(&mut self, o: &Bin) {
+        self.bounds = self.bounds.union(o.bounds);
+        self.cbounds = self.cbounds.union(o.cbounds);
+        self.count += o.count;
+    }
+}
+
+fn find_split(idx: &[PrimRef], bounds: Box3A, cbounds: Box3A) -> Split {
+    let n = idx.len();
+    let mut bins = [[Bin::EMPTY; SAH_BINS]; 3];
     let params = [0, 1, 2].map(|a| bin_params(cbounds, a));
-    for &i in idx {
-        let c = input.centroids[i as usize];
-        let b = input.bounds[i as usize];
+    let lo = Vec3A::new(params[0].0, params[1].0, params[2].0);
+    let scale = Vec3A::new(params[0].1, params[1].1, params[2].1);
+    for r in idx {
+        let (c, b) = (r.c, r.b);
+        // The same arithmetic as `bin_index`, three axes at once (axes of zero extent all land in
+        // bin 0 and are not evaluated).
+        let f = (c - lo) * scale;
         for a in 0..3 {
-            if params[a].1 > 0.0 {
-                let bin = &mut bins[a][bin_index(c[a], params[a].0, params[a].1)];
-                bin.count += 1;
-                bin.bounds = bin.bounds.union(b);
-            }
+            let bin = &mut bins[a][(f[a] as usize).min(SAH_BINS - 1)];
+            bin.count += 1;
+            bin.bounds = bin.bounds.union(b);
+            bin.cbounds = bin.cbounds.grow(c);
         }
     }
-    let area = bounds.surface_area();
-    let leaf_cost = n as f32;
+    let area = bounds.area();
+    let leaf_cost = blocks(n as u32);
     let mut best = (f32::INFINITY, 0, 0);
     for (a, bins) in bins.iter().enumerate() {
         if params[a].1 <= 0.0 {
@@ -494,21 +444,19 @@ fn find_split(input: &BuildInput, idx: &[u32], bounds: Aabb, cbounds: Aabb) -> S
         }
         // Right-to-left sweep: cost contributions of the right side for splits after bin i.
         let mut right_cost = [0.0f32; SAH_BINS];
-        let mut acc = empty;
+        let mut acc = Bin::EMPTY;
         for i in (1..SAH_BINS).rev() {
-            acc.bounds = acc.bounds.union(bins[i].bounds);
-            acc.count += bins[i].count;
-            right_cost[i - 1] = acc.count as f32 * acc.bounds.surface_area();
+            acc.add(&bins[i]);
+            right_cost[i - 1] = blocks(acc.count) * acc.bounds.area();
         }
-        let mut acc = empty;
+        let mut acc = Bin::EMPTY;
         for i in 0..SAH_BINS - 1 {
-            acc.bounds = acc.bounds.union(bins[i].bounds);
-            acc.count += bins[i].count;
+            acc.add(&bins[i]);
             if acc.count == 0 || acc.count as usize == n {
                 continue;
             }
             let cost = TRAVERSAL_COST
-                + (acc.count as f32 * acc.bounds.surface_area() + right_cost[i])
+                + (blocks(acc.count) * acc.bounds.area() + right_cost[i])
                     / area.max(f32::MIN_POSITIVE);
             if cost < best.0 {
                 best = (cost, a, i);
@@ -516,9 +464,15 @@ fn find_split(input: &BuildInput, idx: &[u32], bounds: Aabb, cbounds: Aabb) -> S
         }
     }
     if best.0.is_finite() && (best.0 < leaf_cost || n > MAX_LEAF_PRIMS) {
+        let (mut l, mut r) = (Bin::EMPTY, Bin::EMPTY);
+        for (i, b) in bins[best.1].iter().enumerate() {
+            if i <= best.2 { l.add(b) } else { r.add(b) }
+        }
         Split::Bin {
             axis: best.1,
             bin: best.2,
+            left: (l.bounds, l.cbounds),
+            right: (r.bounds, r.cbounds),
         }
     } else {
         Split::Leaf
@@ -526,11 +480,11 @@ fn find_split(input: &BuildInput, idx: &[u32], bounds: Aabb, cbounds: Aabb) -> S
 }
 
 /// Reorder `v` so the elements satisfying `pred` come first; returns their count.
-fn partition(v: &mut [u32], mut pred: impl FnMut(u32) -> bool) -> usize {
+fn partition<T>(v: &mut [T], mut pred: impl FnMut(&T) -> bool) -> usize {
     let mut i = 0;
     let mut j = v.len();
     while i < j {
-        if pred(v[i]) {
+        if pred(&v[i]) {
             i += 1;
         } else {
             j -= 1;
@@ -545,8 +499,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn build_and_traverse_boxes() {
-        // A row of unit boxes along x; a ray along +x hits box 0 first.
+    fn every_primitive_in_one_leaf_and_subtrees_contiguous() {
+        // A row of unit boxes along x.
         let bounds: Vec<Aabb> = (0..100)
             .map(|i| {
                 let c = Vec3::new(3.0 * i as f32, 0.0, 0.0);
@@ -556,29 +510,18 @@ mod tests {
         let cents: Vec<Vec3> = bounds.iter().map(Aabb::centroid).collect();
         let bvh = Bvh::build(&bounds, &cents);
         assert_eq!(bvh.prim_indices().len(), 100);
-        let ray = Ray::new(Vec3::new(-10.0, 0.0, 0.0), Vec3::X);
-        let mut tests = 0;
-        let hit = bvh.traverse(&ray, f32::INFINITY, |p, r, t| {
-            tests += 1;
-            bounds[p as usize]
-                .intersect(r, r.d.recip(), t)
-                .map(|(t0, _)| t0)
-        });
-        assert_eq!(hit.map(|h| h.0), Some(0));
-        assert!(
-            tests < 30,
-            "closest-first traversal culls far boxes ({tests} tests)"
-        );
-        assert!(bvh.any_hit(&ray, 20.0, |p, r, t| bounds[p as usize].hit(r, t)));
-        assert!(!bvh.any_hit(&ray, 9.0, |p, r, t| bounds[p as usize].hit(r, t)));
-        // Every primitive sits in exactly one leaf.
         let mut seen = vec![0; 100];
         for n in bvh.nodes().filter(|n| n.is_leaf()) {
             for s in n.offset..n.offset + n.count {
-                seen[bvh.prim_indices()[s as usize] as usize] += 1;
+                let p = bvh.prim_indices()[s as usize] as usize;
+                seen[p] += 1;
+                // The leaf's box holds its primitives.
+                assert!(n.bounds().union(bounds[p]) == n.bounds());
             }
         }
         assert!(seen.iter().all(|&c| c == 1));
+        // Separated boxes along x: the SAH splits them into small leaves.
+        assert!(bvh.nodes().all(|n| n.count as usize <= MAX_LEAF_PRIMS));
     }
 
     #[test]
