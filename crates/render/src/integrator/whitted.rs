@@ -21,15 +21,24 @@ pub(super) fn radiance(
     sampler: &mut Sampler,
     rays: &mut u64,
 ) -> Color {
-    trace(scene, ray, t_max, 0, max_depth, sampler, rays)
+    trace(scene, ray, t_max, 0, max_depth, 1.0, sampler, rays)
 }
 
+/// A branch whose weight (the product of the R and T factors down the tree, largest channel) falls
+/// below this is not followed: every dielectric hit splits a branch in two, so without it the tree
+/// of a scene of several glass objects grows as 2^depth (a random scene at depth 64 did not finish),
+/// while with it the branches of each depth weigh at most 1 in sum and at most 1/`MIN_WEIGHT` of
+/// them are followed. What is dropped weighs less than 10⁻⁶ of the camera ray's radiance per branch.
+const MIN_WEIGHT: f32 = 1e-6;
+
+#[allow(clippy::too_many_arguments)]
 fn trace(
     scene: &Scene,
     ray: &Ray,
     t_max: f32,
     depth: u32,
     max_depth: u32,
+    weight: f32,
     sampler: &mut Sampler,
     rays: &mut u64,
 ) -> Color {
@@ -63,7 +72,8 @@ fn trace(
             else {
                 continue;
             };
-            if s.weight.max_element() > 0.0 {
+            let branch = weight * s.weight.max_element();
+            if s.weight.max_element() > 0.0 && branch >= MIN_WEIGHT {
                 let next = spawn_ray(&hit, hit.shading.to_world(s.wi));
                 l += s.weight
                     * trace(
@@ -72,6 +82,7 @@ fn trace(
                         f32::INFINITY,
                         depth + 1,
                         max_depth,
+                        branch,
                         sampler,
                         rays,
                     );
