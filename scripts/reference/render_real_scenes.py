@@ -32,6 +32,7 @@ SCENES = {
     "roughconductor_aniso_aluminium": (360, 270, 600, 450),
     "veach_mis_roughconductor": None,
     "sphere_grid_envmap": None,
+    "spot_textured_constant": (160, 160, 480, 400),
 }
 
 
@@ -72,7 +73,8 @@ def cropped_sensor(scene, crop):
             "width": int(size[0]), "height": int(size[1]),
             "crop_offset_x": x0, "crop_offset_y": y0,
             "crop_width": x1 - x0, "crop_height": y1 - y0,
-            "rfilter": {"type": "gaussian"},
+            # The scene's own reconstruction filter (the matpreview scenes' default gaussian).
+            "rfilter": film.rfilter(),
         },
     })
 

@@ -301,3 +301,81 @@ fn check_rigid(m: &Affine3A) -> Result<(), RenderError> {
         ))
     }
 }
+
+/// Where a world point appears to the camera: [`Camera::sample_direction`], the particle tracer's
+/// connection to the sensor.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraSample {
+    /// Continuous film position (pixels, `(0, 0)` the top-left corner), as [`Camera::generate_ray`]
+    /// takes it.
+    pub film: Vec2,
+    /// The camera's position (the pinhole).
+    pub origin: Vec3,
+    /// Unit direction from the point towards the camera.
+    pub d: Vec3,
+    /// Distance from the point to the camera.
+    pub dist: f32,
+    /// The importance arriving at the point: `We(ω)/dist²` with `We = 1/(A cos³θ)`, `A` the image's
+    /// area on the plane z = 1 and θ the angle to the view axis (Mitsuba's perspective
+    /// `importance`, normalised so a pixel's value is the mean radiance over its solid angle × the
+    /// pixel count).
+    pub weight: f32,
+}
+
+// The particle tracer's inverse of `generate_ray` (added by the emitters work; kept in its own block).
+impl Camera {
+    /// Mitsuba's perspective `sample_direction`: the film point and importance of world point `p`,
+    /// `None` when `p` is outside the image, before the near plane or beyond the far plane, or the
+    /// camera has a lens (a thin lens needs a lens sample; not supported by the particle tracer yet).
+    pub fn sample_direction(&self, p: Vec3) -> Option<CameraSample> {
+        if self.aperture_radius > 0.0 {
+            return None;
+        }
+        let local = self.to_world.inverse().transform_point3(p);
+        if !(local.z >= self.near && local.z <= self.far) {
+            return None;
+        }
+        let dist = local.length();
+        let (film, we) = self.importance_local(local / dist)?;
+        let origin: Vec3 = self.to_world.translation.into();
+        let d = (origin - p) / dist;
+        let weight = we / (dist * dist);
+        (weight.is_finite() && d.is_finite()).then_some(CameraSample {
+            film,
+            origin,
+            d,
+            dist,
+            weight,
+        })
+    }
+
+    /// The film point and importance `We` (per unit solid angle and area) of a world direction
+    /// `d` leaving the pinhole, `None` outside the image: for points at infinity.
+    pub fn importance(&self, d: Vec3) -> Option<(Vec2, f32)> {
+        if self.aperture_radius > 0.0 {
+            return None;
+        }
+        let local = self
+            .to_world
+            .inverse()
+            .transform_vector3(d)
+            .normalize_or_zero();
+        self.importance_local(local)
+    }
+
+    fn importance_local(&self, local: Vec3) -> Option<(Vec2, f32)> {
+        let ct = local.z;
+        if !(ct > 0.0) {
+            return None;
+        }
+        let (x, y) = (local.x / ct, local.y / ct);
+        let sx = 0.5 * (1.0 - x / self.tan_half_x);
+        let sy = 0.5 * (1.0 - y / self.tan_half_y);
+        if !((0.0..=1.0).contains(&sx) && (0.0..=1.0).contains(&sy)) {
+            return None;
+        }
+        let area = 4.0 * self.tan_half_x * self.tan_half_y;
+        let film = Vec2::new(sx * self.width as f32, sy * self.height as f32);
+        Some((film, 1.0 / (area * ct * ct * ct)))
+    }
+}

@@ -87,14 +87,16 @@ impl SceneBuilder {
         Ok(self.shapes.len() as u32 - 1)
     }
 
-    /// Adds a shape that also emits `radiance` from its front side (an area light).
+    /// Adds a shape that also emits `radiance` (a colour or a texture on the shape's uv) from its
+    /// front side (an area light).
     pub fn emitter(
         &mut self,
         shape: Shape,
         material: u32,
-        radiance: Color,
+        radiance: impl Into<Texture>,
     ) -> Result<u32, RenderError> {
-        check_color("area radiance", radiance)?;
+        let radiance = radiance.into();
+        check_texture("area radiance", &radiance)?;
         let id = self.shape(shape, material)?;
         self.lights.push(Light::Area {
             shape: id,
@@ -138,8 +140,14 @@ impl SceneBuilder {
             }
             Light::Constant { radiance } => check_color("constant radiance", *radiance)?,
             Light::EnvMap(_) => {}
-            // Validated by `Spot::new`.
-            Light::Spot(_) => {}
+            // Validated by `Spot::new` (its texture here).
+            Light::Spot(s) => {
+                if let Some(t) = s.texture() {
+                    check_texture("spot texture", t)?;
+                }
+            }
+            // Validated by `Projector::new`.
+            Light::Projector(_) => {}
         }
         let light = match light {
             Light::Directional {

@@ -120,3 +120,28 @@ fn bilinear(img: &Image, uv: Vec2) -> Color {
     let c = top * (1.0 - fy) + bottom * fy;
     if c.is_finite() { c } else { Color::ZERO }
 }
+
+impl From<Color> for Texture {
+    /// A constant texture.
+    fn from(c: Color) -> Texture {
+        Texture::Constant(c)
+    }
+}
+
+impl Texture {
+    /// Mitsuba's `is_spatially_varying`: false for a constant.
+    pub fn is_spatially_varying(&self) -> bool {
+        match self {
+            Texture::Constant(_) => false,
+            Texture::Checkerboard { .. } | Texture::Bitmap { .. } => true,
+        }
+    }
+
+    /// Mitsuba's `Texture::resolution`: the bitmap's size, (1, 1) for the others.
+    pub fn resolution(&self) -> (u32, u32) {
+        match self {
+            Texture::Bitmap { image, .. } => (image.width.max(1), image.height.max(1)),
+            Texture::Constant(_) | Texture::Checkerboard { .. } => (1, 1),
+        }
+    }
+}

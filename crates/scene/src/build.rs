@@ -15,7 +15,7 @@ use snell_render::core::image::Image;
 use snell_render::film::Filter;
 use snell_render::integrator::Integrator;
 use snell_render::io::{read_exr_rgb, read_image_rgb};
-use snell_render::light::{EnvMap, Light, Spot};
+use snell_render::light::{EnvMap, Light};
 use snell_render::render::{MAX_SPP, RenderSettings};
 use snell_render::scene::{Scene, SceneBuilder};
 use snell_render::shape::Shape;
@@ -29,6 +29,8 @@ use std::sync::Arc;
 mod bsdf_layered;
 #[path = "bsdf_rough.rs"]
 mod bsdf_rough;
+#[path = "emitters.rs"]
+mod emitters;
 
 /// An enum of the plugins of one kind that the loader builds, parsed from the `type` name, so that
 /// every match over them is exhaustive: a plugin added to the table and not here is an internal error
@@ -112,6 +114,7 @@ plugin_enum!(
         Directional = "directional",
         EnvMap = "envmap",
         Spot = "spot",
+        Projector = "projector",
     }
 );
 
@@ -1130,7 +1133,7 @@ impl<'a> Builder<'a> {
         Ok(())
     }
 
-    fn area(&mut self, e: &'a Elem) -> Result<Color, SceneError> {
+    fn area(&mut self, e: &'a Elem) -> Result<Texture, SceneError> {
         let spec = plugin_type(e)?;
         let ty = spec.name;
         if ty != "area" {
@@ -1142,18 +1145,7 @@ impl<'a> Builder<'a> {
             });
         }
         let p = self.params(e, spec)?;
-        if p.named_object("radiance")
-            .is_some_and(|o| o.elem.tag == "texture")
-        {
-            return Err(unsupported(
-                &p.loc_of("radiance"),
-                "a textured area emitter 'radiance'",
-                Some("give a constant <rgb> or <spectrum>"),
-            ));
-        }
-        let r = p
-            .color_opt("radiance", Role::Emission)?
-            .ok_or_else(|| missing(&p, "radiance"))?;
+        let r = self.area_radiance(&p)?;
         p.finish(&mut self.warnings)?;
         Ok(r)
     }
@@ -1221,31 +1213,8 @@ impl<'a> Builder<'a> {
                 let image = self.image(&file, false, &loc, "envmap")?;
                 Light::EnvMap(EnvMap::new(image, tw, scale).map_err(render_err(&e.loc))?)
             }
-            // Mitsuba's spot: cutoff_angle 20°, beam_width ¾ of it, shining along to_world's +z.
-            EmitterPlugin::Spot => {
-                if let Some(t) = p.named_object("texture") {
-                    return Err(SceneError::Unsupported {
-                        location: t.loc.clone(),
-                        what: "parameter 'texture' of emitter 'spot' (a projected texture)".into(),
-                        hint: None,
-                    });
-                }
-                let cutoff = p.float_checked(
-                    "cutoff_angle",
-                    20.0,
-                    |a| a > 0.0 && a < 90.0,
-                    "an angle in (0°, 90°)",
-                )?;
-                let beam = p.float_checked(
-                    "beam_width",
-                    cutoff * 0.75,
-                    |b| b > 0.0 && b <= cutoff,
-                    "an angle in (0°, cutoff_angle]",
-                )?;
-                let intensity = p.color("intensity", Color::ONE, Role::Emission)?;
-                let tw = p.transform("to_world")?;
-                Light::Spot(Spot::new(tw, intensity, cutoff, beam).map_err(render_err(&e.loc))?)
-            }
+            EmitterPlugin::Spot => self.spot_light(&p, e)?,
+            EmitterPlugin::Projector => self.projector_light(&p, e)?,
         };
         p.finish(&mut self.warnings)?;
         self.b.light(light).map_err(render_err(&e.loc))?;

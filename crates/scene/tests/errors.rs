@@ -104,7 +104,7 @@ fn unsupported_mitsuba_plugins_are_errors_not_substitutes() {
             34,
         ),
         (r#"<shape type="cylinder"/>"#, "cylinder", 14),
-        (r#"<emitter type="projector"/>"#, "projector", 16),
+        (r#"<emitter type="sunsky"/>"#, "sunsky", 16),
     ] {
         let e = err(&scene(body));
         assert!(matches!(e, SceneError::Unsupported { .. }), "{e}");

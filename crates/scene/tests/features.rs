@@ -198,7 +198,9 @@ fn emitters() {
     );
     assert!(matches!(l[1], Light::Directional { direction, .. } if close(direction, -Vec3::Y)));
     assert!(matches!(l[2], Light::Constant { radiance } if radiance == Vec3::ONE));
-    assert!(matches!(l[3], Light::Area { radiance, .. } if radiance == Vec3::new(2.0, 3.0, 4.0)));
+    assert!(
+        matches!(&l[3], Light::Area { radiance: snell_render::texture::Texture::Constant(c), .. } if *c == Vec3::new(2.0, 3.0, 4.0))
+    );
     // A shape that emits and names no bsdf is black, as in Mitsuba.
     let Bsdf::Diffuse(d) = first_material(&s) else {
         panic!()

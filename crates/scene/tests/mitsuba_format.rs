@@ -137,7 +137,7 @@ fn a_top_level_area_emitter_is_used_through_ref() {
     assert!(
         s.lights()
             .iter()
-            .any(|l| matches!(l, Light::Area { radiance, .. } if *radiance == snell_render::Color::new(2.0, 3.0, 4.0))),
+            .any(|l| matches!(l, Light::Area { radiance: snell_render::texture::Texture::Constant(c), .. } if *c == snell_render::Color::new(2.0, 3.0, 4.0))),
         "{:?}",
         s.lights()
     );

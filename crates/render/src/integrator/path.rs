@@ -82,7 +82,7 @@ pub(super) fn radiance(
                     power_heuristic(1, bp, 1, lp)
                 }
             };
-            l += throughput * *radiance * w;
+            l += throughput * radiance.eval(hit.uv) * w;
         }
 
         // Mitsuba: a path may grow by one more vertex only while depth + 1 < max_depth.

@@ -84,7 +84,7 @@ fn trace(
 /// Radiance emitted towards the viewer by an area light that was hit on its front.
 fn emitted(scene: &Scene, hit: &SurfaceHit, d: Vec3) -> Color {
     match scene.area_light(hit) {
-        Some((_, Light::Area { radiance, .. })) if d.dot(hit.ng) < 0.0 => *radiance,
+        Some((_, Light::Area { radiance, .. })) if d.dot(hit.ng) < 0.0 => radiance.eval(hit.uv),
         Some(_) | None => Color::ZERO,
     }
 }

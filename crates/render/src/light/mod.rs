@@ -1,20 +1,32 @@
-//! Lights: point, spot, directional, area (any shape can emit), a constant environment and an
-//! equirectangular environment map, with Mitsuba 3's parameters and conventions.
+//! Lights: point, spot, projector, directional, area (any shape can emit, with a constant or
+//! textured radiance), a constant environment and an equirectangular environment map, with
+//! Mitsuba 3's parameters and conventions.
+//!
+//! Two ways to sample each light: [`Light::sample`] picks a direction from a shading point towards
+//! the light (next-event estimation), [`Light::sample_emission`] a ray leaving the light (the
+//! particle tracer's start, `emission.rs`).
 //!
 //! Files: `mod.rs` the [`Light`] interface; `envmap.rs` the environment map; `spot.rs` the spot
-//! light's falloff; `cone.rs` sampling the cone
-//! a spherical emitter subtends. Must not know: materials, integrators, files.
+//! light's falloff and projected texture; `projector.rs` the projector; `emission.rs` emission
+//! sampling; `texsample.rs` drawing a texture's uv by brightness; `cone.rs` sampling the cone a
+//! spherical emitter subtends. Must not know: materials, integrators, files.
 
 mod cone;
+mod emission;
 mod envmap;
+mod projector;
 mod spot;
+mod texsample;
 
+pub use emission::{EmissionSample, SceneSphere};
 pub use envmap::EnvMap;
+pub use projector::{Projector, projector_x_fov};
 pub use spot::Spot;
 
 use crate::Color;
 use crate::sampling::{uniform_sphere, uniform_sphere_pdf};
 use crate::shape::Shape;
+use crate::texture::Texture;
 use cone::SphereCone;
 use glam::{Vec2, Vec3};
 
@@ -35,12 +47,14 @@ pub enum Light {
         /// Irradiance on a surface facing the light.
         irradiance: Color,
     },
-    /// A shape that emits `radiance` from its front side (the side its normal points to), Mitsuba's `area`.
+    /// A shape that emits `radiance` from its front side (the side its normal points to), Mitsuba's
+    /// `area`. A textured radiance is read at the surface's uv, where a ray hits it and where
+    /// [`Light::sample`] picks a point on it.
     Area {
         /// Index of the emitting shape in the scene.
         shape: u32,
         /// Emitted radiance.
-        radiance: Color,
+        radiance: Texture,
     },
     /// Radiance arriving equally from every direction, Mitsuba's `constant`.
     Constant {
@@ -51,6 +65,8 @@ pub enum Light {
     EnvMap(EnvMap),
     /// A point light shining into a cone, Mitsuba's `spot`.
     Spot(Spot),
+    /// A point light projecting an image, Mitsuba's `projector`.
+    Projector(Projector),
 }
 
 /// A direction towards a light, chosen by [`Light::sample`].
@@ -64,7 +80,7 @@ pub struct LightSample {
     pub radiance: Color,
     /// Solid-angle pdf of `wi`; 1 for delta lights.
     pub pdf: f32,
-    /// True for point, spot and directional lights: they cannot be hit by a ray, so no MIS.
+    /// True for point, spot, projector and directional lights: they cannot be hit by a ray, so no MIS.
     pub delta: bool,
 }
 
@@ -77,7 +93,8 @@ impl Light {
             Light::Point { .. }
             | Light::Directional { .. }
             | Light::Area { .. }
-            | Light::Spot(_) => false,
+            | Light::Spot(_)
+            | Light::Projector(_) => false,
         }
     }
 
@@ -90,7 +107,8 @@ impl Light {
             Light::Point { .. }
             | Light::Directional { .. }
             | Light::Area { .. }
-            | Light::Spot(_) => Color::ZERO,
+            | Light::Spot(_)
+            | Light::Projector(_) => Color::ZERO,
         }
     }
 
@@ -103,7 +121,8 @@ impl Light {
             Light::Point { .. }
             | Light::Directional { .. }
             | Light::Area { .. }
-            | Light::Spot(_) => 0.0,
+            | Light::Spot(_)
+            | Light::Projector(_) => 0.0,
         }
     }
 
@@ -148,6 +167,24 @@ impl Light {
                     delta: true,
                 })
             }
+            Light::Projector(pr) => {
+                let to = pr.position() - p;
+                let d2 = to.length_squared();
+                if !(d2 > 0.0 && d2.is_finite()) {
+                    return None;
+                }
+                let radiance = pr.radiance_at(p);
+                if radiance == Color::ZERO {
+                    return None;
+                }
+                Some(LightSample {
+                    wi: to / d2.sqrt(),
+                    point: Some(pr.position()),
+                    radiance,
+                    pdf: 1.0,
+                    delta: true,
+                })
+            }
             Light::Directional {
                 direction,
                 irradiance,
@@ -160,14 +197,15 @@ impl Light {
             }),
             Light::Area { shape, radiance } => {
                 let shape = shapes.get(*shape as usize)?;
-                if let Some((c, r)) = shape.as_sphere()
+                // A textured sphere is sampled by area: the cone sample has no uv to read.
+                if let (Texture::Constant(le), Some((c, r))) = (radiance, shape.as_sphere())
                     && let Some(cone) = SphereCone::new(p, c, r)
                 {
                     let (wi, point) = cone.sample(p, c, r, Vec2::new(u.x, u.y));
                     return Some(LightSample {
                         wi,
                         point: Some(point),
-                        radiance: *radiance,
+                        radiance: *le,
                         pdf: cone.pdf(),
                         delta: false,
                     });
@@ -184,10 +222,10 @@ impl Light {
                     return None; // the back of a one-sided emitter, or a degenerate sample
                 }
                 let pdf = s.pdf_area * d2 / cos_light;
-                pdf.is_finite().then_some(LightSample {
+                pdf.is_finite().then(|| LightSample {
                     wi,
                     point: Some(s.p),
-                    radiance: *radiance,
+                    radiance: radiance.eval(s.uv),
                     pdf,
                     delta: false,
                 })
@@ -219,18 +257,19 @@ impl Light {
     /// on this area light.
     #[inline]
     pub fn area_pdf(&self, p: Vec3, p_light: Vec3, n_light: Vec3, shapes: &[Shape]) -> f32 {
-        let shape = match self {
-            Light::Area { shape, .. } => shape,
+        let (shape, radiance) = match self {
+            Light::Area { shape, radiance } => (shape, radiance),
             Light::Point { .. }
             | Light::Directional { .. }
             | Light::Constant { .. }
             | Light::EnvMap(_)
-            | Light::Spot(_) => return 0.0,
+            | Light::Spot(_)
+            | Light::Projector(_) => return 0.0,
         };
         let Some(s) = shapes.get(*shape as usize) else {
             return 0.0;
         };
-        if let Some((c, r)) = s.as_sphere()
+        if let (Texture::Constant(_), Some((c, r))) = (radiance, s.as_sphere())
             && let Some(cone) = SphereCone::new(p, c, r)
         {
             return cone.pdf();
@@ -246,5 +285,34 @@ impl Light {
         }
         let pdf = s.pdf_area() * d2 / cos_light;
         if pdf.is_finite() { pdf } else { 0.0 }
+    }
+}
+
+impl Light {
+    /// Radiance an area light emits at surface coordinates `uv` on its front side (0 for the other
+    /// kinds, which no ray hits).
+    #[inline]
+    pub fn area_radiance(&self, uv: Vec2) -> Color {
+        match self {
+            Light::Area { radiance, .. } => radiance.eval(uv),
+            Light::Point { .. }
+            | Light::Directional { .. }
+            | Light::Constant { .. }
+            | Light::EnvMap(_)
+            | Light::Spot(_)
+            | Light::Projector(_) => Color::ZERO,
+        }
+    }
+
+    /// True for the lights no ray can hit (point, spot, projector, directional): Mitsuba's
+    /// `EmitterFlags::Delta`.
+    #[inline]
+    pub fn is_delta(&self) -> bool {
+        match self {
+            Light::Point { .. } | Light::Directional { .. } | Light::Spot(_) | Light::Projector(_) => {
+                true
+            }
+            Light::Area { .. } | Light::Constant { .. } | Light::EnvMap(_) => false,
+        }
     }
 }

@@ -1,21 +1,29 @@
 //! Mitsuba 3's `spot`: a point light shining into a cone along its local +z, with a linear falloff
 //! in angle between `beam_width` and `cutoff_angle` (Mitsuba 3.9.1's `src/emitters/spot.cpp`,
-//! `falloff_curve`).
+//! `falloff_curve`), optionally multiplied by a projected `texture`.
+//!
+//! The texture is read at the direction's place on the plane z = 1 of the light's local frame,
+//! scaled so that the cutoff cone's half-width maps to ½: `uv = ½ + ½ (x, y) / (z tan cutoff)`
+//! (Mitsuba's `direction_to_uv`; local x is the `lookat` frame's left, y its up).
 
-use glam::{Affine3A, Vec3};
+use glam::{Affine3A, Vec2, Vec3};
 
+use crate::texture::Texture;
 use crate::{Color, RenderError};
 
-/// A spot light (Mitsuba's `spot`, without its projected `texture`).
-#[derive(Clone, Debug, PartialEq)]
+/// A spot light (Mitsuba's `spot`), with or without a projected texture.
+#[derive(Clone, Debug)]
 pub struct Spot {
     position: Vec3,
+    to_world: Affine3A,
     to_local: Affine3A,
     intensity: Color,
+    texture: Option<Texture>,
     cutoff: f32,
     cos_cutoff: f32,
     cos_beam: f32,
     inv_transition: f32,
+    uv_factor: f32,
 }
 
 impl Spot {
@@ -60,13 +68,46 @@ impl Spot {
         }
         Ok(Spot {
             position: to_world.translation.into(),
+            to_world,
             to_local: inverse,
             intensity,
+            texture: None,
             cutoff,
             cos_cutoff: cutoff.cos(),
             cos_beam: beam.cos(),
             inv_transition: 1.0 / (cutoff - beam),
+            uv_factor: cutoff.tan(),
         })
+    }
+
+    /// The same light with a projected texture (Mitsuba's `texture`), which multiplies the
+    /// intensity at [`Spot::uv`] of each direction. A constant texture `c` is the untextured light
+    /// with intensity × c (Mitsuba itself requires a spatially varying one).
+    pub fn with_texture(mut self, texture: Texture) -> Spot {
+        self.texture = Some(texture);
+        self
+    }
+
+    /// The projected texture, if any.
+    pub fn texture(&self) -> Option<&Texture> {
+        self.texture.as_ref()
+    }
+
+    /// The light-to-world transform.
+    pub fn to_world(&self) -> Affine3A {
+        self.to_world
+    }
+
+    /// Cosine of the cutoff angle: no light leaves outside this cone.
+    pub fn cos_cutoff(&self) -> f32 {
+        self.cos_cutoff
+    }
+
+    /// Mitsuba's `direction_to_uv`: the texture coordinates of a direction `local` in the light's
+    /// frame (not necessarily unit).
+    pub fn uv(&self, local: Vec3) -> Vec2 {
+        let k = 0.5 / (local.z * self.uv_factor);
+        Vec2::new(0.5 + local.x * k, 0.5 + local.y * k)
     }
 
     /// The light's position.
@@ -88,9 +129,21 @@ impl Spot {
         }
     }
 
-    /// Radiant intensity (W/sr) towards world direction `d` leaving the light.
+    /// Radiant intensity (W/sr) towards world direction `d` leaving the light: the on-axis
+    /// intensity × falloff × the texture at the direction's uv (looked up only inside the cone).
     pub fn intensity(&self, d: Vec3) -> Color {
-        self.intensity * self.falloff(d)
+        let f = self.falloff(d);
+        if f <= 0.0 {
+            return Color::ZERO;
+        }
+        match &self.texture {
+            None => self.intensity * f,
+            Some(t) => {
+                let local = self.to_local.transform_vector3(d);
+                let c = self.intensity * t.eval(self.uv(local)) * f;
+                if c.is_finite() { c } else { Color::ZERO }
+            }
+        }
     }
 }
 

@@ -464,3 +464,34 @@ impl Analytic {
         }
     }
 }
+
+impl Analytic {
+    /// The uv that a hit at the sampled object-space point `p` (normal `n`, from
+    /// [`Analytic::sample_object`]) reports, so textured emitters read the same texel whether their
+    /// surface is hit or sampled.
+    pub(super) fn uv_of_sample(&self, p: DVec3, n: DVec3) -> Vec2 {
+        let tau = 2.0 * std::f64::consts::PI;
+        let angle = |y: f64, x: f64| {
+            let phi = y.atan2(x);
+            if phi < 0.0 { phi + tau } else { phi }
+        };
+        match self.kind {
+            AnalyticKind::Sphere => Vec2::new(
+                (angle(p.y, p.x) / tau) as f32,
+                (p.z.clamp(-1.0, 1.0).acos() / std::f64::consts::PI) as f32,
+            ),
+            AnalyticKind::Rectangle => {
+                Vec2::new(((p.x + 1.0) * 0.5) as f32, ((p.y + 1.0) * 0.5) as f32)
+            }
+            AnalyticKind::Disk => Vec2::new(
+                (p.x * p.x + p.y * p.y).sqrt() as f32,
+                (angle(p.y, p.x) / tau) as f32,
+            ),
+            AnalyticKind::Cuboid => {
+                let axis = (0..3).find(|&k| n[k] != 0.0).unwrap_or(2);
+                let (i, j) = ((axis + 1) % 3, (axis + 2) % 3);
+                Vec2::new(((p[i] + 1.0) * 0.5) as f32, ((p[j] + 1.0) * 0.5) as f32)
+            }
+        }
+    }
+}

@@ -303,10 +303,10 @@ impl MeshData {
         ))
     }
 
-    /// A point uniform by area (`u.z` picks the triangle by the area CDF, `(u.x, u.y)` the point) and
-    /// its geometric normal.
+    /// A point uniform by area (`u.z` picks the triangle by the area CDF, `(u.x, u.y)` the point),
+    /// its geometric normal and its uv (as [`MeshData::hit`] reports it).
     #[inline]
-    pub(super) fn sample(&self, u: Vec3) -> (Vec3, Vec3) {
+    pub(super) fn sample(&self, u: Vec3) -> (Vec3, Vec3, Vec2) {
         let i = self
             .area_cdf
             .partition_point(|&c| c <= u.z)
@@ -320,7 +320,14 @@ impl MeshData {
         if self.mirror {
             n = -n;
         }
-        (p, n)
+        let uv = match &self.uvs {
+            Some(uv) => {
+                let [a, bb, c] = self.indices[i].map(|v| uv[v as usize]);
+                b0 * a + b1 * bb + b2 * c
+            }
+            None => Vec2::new(b1, b2),
+        };
+        (p, n, uv)
     }
 
     /// The full hit record for triangle `local` with world-space vertices `verts`, from the distance and

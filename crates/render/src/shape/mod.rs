@@ -32,7 +32,7 @@ mod triangle;
 pub use mesh::TriangleMesh;
 pub use triangle::{TriangleRay, intersect_triangle};
 
-use glam::{Affine3A, Vec3};
+use glam::{Affine3A, Vec2, Vec3};
 
 use crate::RenderError;
 use crate::core::{Aabb, Ray, SurfaceHit};
@@ -48,6 +48,8 @@ pub struct AreaSample {
     pub n: Vec3,
     /// Density with respect to surface area (world space).
     pub pdf_area: f32,
+    /// The surface's (u, v) at `p`, as a ray hitting `p` would report it (for textured emitters).
+    pub uv: Vec2,
 }
 
 #[derive(Clone, Debug)]
@@ -247,13 +249,14 @@ impl Shape {
     #[inline]
     pub fn sample_area(&self, u: Vec3) -> AreaSample {
         let u = u.clamp(Vec3::ZERO, Vec3::splat(1.0 - f32::EPSILON / 2.0));
-        let (p, n) = match &self.kind {
+        let (p, n, uv) = match &self.kind {
             Kind::Mesh(m) => m.sample(u),
             Kind::Analytic(a) => {
                 let (po, no) = a.sample_object(u);
                 (
                     a.to_world.transform_point3(po).as_vec3(),
                     (a.normal_matrix * no).normalize().as_vec3(),
+                    a.uv_of_sample(po, no),
                 )
             }
         };
@@ -261,6 +264,7 @@ impl Shape {
             p,
             n: if self.flip { -n } else { n },
             pdf_area: self.pdf_area(),
+            uv,
         }
     }
 
