@@ -414,55 +414,61 @@ impl<'a> Builder<'a> {
         let ty = spec.name;
         let p = self.params(e, spec)?;
         let to_world = p.transform("to_world")?;
-        let aspect_axis = {
-            let (s, loc) = p.string("fov_axis", "x")?;
-            FovAxis::from_name(&s).map_err(|_| SceneError::Unknown {
-                location: loc,
-                what: "fov_axis".into(),
-                suggestions: suggest(&s, ["x", "y", "diagonal", "smaller", "larger"]),
-                found: s.clone(),
-                accepted: ["x", "y", "diagonal", "smaller", "larger"]
-                    .map(str::to_string)
-                    .to_vec(),
-            })?
-        };
-        let (fov, axis) = match (p.float_opt("fov")?, p.string_opt("focal_length")?) {
-            (Some(_), Some((_, loc))) => {
-                return Err(SceneError::Structure {
+        // The orthographic sensor has no field of view (its table has no fov, fov_axis, focal_length).
+        let (fov, axis) = if ty == "orthographic" {
+            (90.0, FovAxis::X)
+        } else {
+            let aspect_axis = {
+                let (s, loc) = p.string("fov_axis", "x")?;
+                FovAxis::from_name(&s).map_err(|_| SceneError::Unknown {
                     location: loc,
-                    message: "give either 'fov' or 'focal_length', not both".into(),
+                    what: "fov_axis".into(),
+                    suggestions: suggest(&s, ["x", "y", "diagonal", "smaller", "larger"]),
+                    found: s.clone(),
+                    accepted: ["x", "y", "diagonal", "smaller", "larger"]
+                        .map(str::to_string)
+                        .to_vec(),
+                })?
+            };
+            let fov_axis = match (p.float_opt("fov")?, p.string_opt("focal_length")?) {
+                (Some(_), Some((_, loc))) => {
+                    return Err(SceneError::Structure {
+                        location: loc,
+                        message: "give either 'fov' or 'focal_length', not both".into(),
+                    });
+                }
+                (Some(f), None) => (f, aspect_axis),
+                (None, f) => {
+                    let (s, loc) = f.unwrap_or(("50mm".into(), e.loc.clone()));
+                    let mm = s.trim().strip_suffix("mm").unwrap_or(s.trim());
+                    let v = crate::params::parse_f64(mm, &loc, "focal_length")?;
+                    if v <= 0.0 {
+                        return Err(bad(
+                            &loc,
+                            "focal_length",
+                            s.clone(),
+                            "a length > 0 such as 50mm",
+                        ));
+                    }
+                    // A 35 mm film's diagonal (36 × 24 mm), as Mitsuba's parse_fov.
+                    let diag = (36.0f64 * 36.0 + 24.0 * 24.0).sqrt();
+                    (
+                        (2.0 * (diag / (2.0 * v)).atan()).to_degrees() as f32,
+                        FovAxis::Diagonal,
+                    )
+                }
+            };
+            // Mitsuba reads fov_axis only along with fov (and rejects it, unreferenced, otherwise).
+            if p.has("fov_axis") && !p.has("fov") {
+                return Err(SceneError::Structure {
+                    location: p.loc_of("fov_axis"),
+                    message: "'fov_axis' without 'fov': Mitsuba only reads it with 'fov' (the \
+                              focal_length field of view is diagonal)"
+                        .into(),
                 });
             }
-            (Some(f), None) => (f, aspect_axis),
-            (None, f) => {
-                let (s, loc) = f.unwrap_or(("50mm".into(), e.loc.clone()));
-                let mm = s.trim().strip_suffix("mm").unwrap_or(s.trim());
-                let v = crate::params::parse_f64(mm, &loc, "focal_length")?;
-                if v <= 0.0 {
-                    return Err(bad(
-                        &loc,
-                        "focal_length",
-                        s.clone(),
-                        "a length > 0 such as 50mm",
-                    ));
-                }
-                // A 35 mm film's diagonal (36 × 24 mm), as Mitsuba's parse_fov.
-                let diag = (36.0f64 * 36.0 + 24.0 * 24.0).sqrt();
-                (
-                    (2.0 * (diag / (2.0 * v)).atan()).to_degrees() as f32,
-                    FovAxis::Diagonal,
-                )
-            }
+            fov_axis
         };
-        // Mitsuba reads fov_axis only along with fov (and rejects it, unreferenced, otherwise).
-        if p.has("fov_axis") && !p.has("fov") {
-            return Err(SceneError::Structure {
-                location: p.loc_of("fov_axis"),
-                message: "'fov_axis' without 'fov': Mitsuba only reads it with 'fov' (the \
-                          focal_length field of view is diagonal)"
-                    .into(),
-            });
-        }
         let near = p.float_checked("near_clip", 1e-2, |v| v > 0.0, "a distance > 0")?;
         let far = p.float_checked("far_clip", 1e4, |v| v > 0.0, "a distance > 0")?;
         if near >= far {
@@ -475,7 +481,7 @@ impl<'a> Builder<'a> {
         }
         let offsets: &[&str] = match ty {
             "perspective" => &["principal_point_offset_x", "principal_point_offset_y"],
-            "thinlens" => &[],
+            "thinlens" | "orthographic" => &[],
             other => return Err(internal(e, other)),
         };
         for &k in offsets {
@@ -497,7 +503,7 @@ impl<'a> Builder<'a> {
                 let f = p.float_checked("focus_distance", far, |v| v > 0.0, "a distance > 0")?;
                 (Some((a, p.loc_of("aperture_radius"))), Some(f))
             }
-            "perspective" => (None, None),
+            "perspective" | "orthographic" => (None, None),
             other => return Err(internal(e, other)),
         };
         // Film and sampler.
@@ -519,7 +525,14 @@ impl<'a> Builder<'a> {
             self.sampler(s.elem)?;
         }
         p.finish(&mut self.warnings)?;
-        let mut cam = Camera::perspective(to_world, fov, axis, width, height)
+        // The orthographic sensor has no fov (Mitsuba rejects one: the params table has none) and
+        // takes its extent from to_world's scale.
+        let cam = if ty == "orthographic" {
+            Camera::orthographic(to_world, width, height)
+        } else {
+            Camera::perspective(to_world, fov, axis, width, height)
+        };
+        let mut cam = cam
             .map_err(render_err(&e.loc))?
             .with_clip(near, far)
             .map_err(render_err(&e.loc))?;
@@ -592,6 +605,14 @@ impl<'a> Builder<'a> {
                 |s| s > 0.0 && s <= 4.0,
                 "a standard deviation in (0, 4] pixels",
             )?),
+            "mitchell" => Filter::Mitchell {
+                b: p.float_checked("B", 1.0 / 3.0, f32::is_finite, "a finite number")?,
+                c: p.float_checked("C", 1.0 / 3.0, f32::is_finite, "a finite number")?,
+            },
+            "catmullrom" => Filter::CatmullRom,
+            "lanczos" => Filter::Lanczos {
+                lobes: p.int("lobes", 3, 1..=16)? as u32,
+            },
             other => return Err(internal(e, other)),
         };
         f.validate().map_err(render_err(&e.loc))?;
