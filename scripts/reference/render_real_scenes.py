@@ -33,6 +33,7 @@ SCENES = {
     "veach_mis_roughconductor": None,
     "sphere_grid_envmap": None,
     "spot_textured_constant": (160, 160, 480, 400),
+    "various_emitters": None,
 }
 
 

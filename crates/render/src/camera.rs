@@ -405,9 +405,9 @@ pub struct CameraSample {
 impl Camera {
     /// Mitsuba's perspective `sample_direction`: the film point and importance of world point `p`,
     /// `None` when `p` is outside the image, before the near plane or beyond the far plane, or the
-    /// camera has a lens (a thin lens needs a lens sample; not supported by the particle tracer yet).
+    /// camera has a lens or is orthographic (not supported by the particle tracer yet).
     pub fn sample_direction(&self, p: Vec3) -> Option<CameraSample> {
-        if self.aperture_radius > 0.0 {
+        if self.aperture_radius > 0.0 || self.orthographic {
             return None;
         }
         let local = self.to_world.inverse().transform_point3(p);
@@ -431,7 +431,7 @@ impl Camera {
     /// The film point and importance `We` (per unit solid angle and area) of a world direction
     /// `d` leaving the pinhole, `None` outside the image: for points at infinity.
     pub fn importance(&self, d: Vec3) -> Option<(Vec2, f32)> {
-        if self.aperture_radius > 0.0 {
+        if self.aperture_radius > 0.0 || self.orthographic {
             return None;
         }
         let local = self

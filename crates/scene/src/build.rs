@@ -674,6 +674,12 @@ impl<'a> Builder<'a> {
                 hide_emitters: p.bool("hide_emitters", false)?,
             },
             "whitted" => Integrator::whitted().with_max_depth(depth(16)? as i32),
+            // Mitsuba's particle tracer: max_depth −1, rr_depth 5, as `path`.
+            "ptracer" => Integrator::PTracer {
+                max_depth: depth(-1)? as i32,
+                rr_depth: p.int("rr_depth", 5, 0..=1_000_000)? as u32,
+                hide_emitters: p.bool("hide_emitters", false)?,
+            },
             // Mitsuba's moment integrator writes, for each nested integrator, its image and the
             // images' second moments as extra channels. snell renders the (first) nested
             // integrator's image and does not write the moment channels.

@@ -669,7 +669,19 @@ pub static PLUGINS: &[Plugin] = &[
     },
     later(Integrator, "volpath", MEDIA),
     later(Integrator, "volpathmis", MEDIA),
-    later(Integrator, "ptracer", RENDERER),
+    yes(
+        Integrator,
+        "ptracer",
+        &[
+            r("max_depth"),
+            r("rr_depth"),
+            r("hide_emitters"),
+            quiet(
+                "samples_per_pass",
+                "snell traces every light path in one pass (the same image)",
+            ),
+        ],
+    ),
     later(Integrator, "aov", RENDERER),
     later(Integrator, "depth", RENDERER),
     later(Integrator, "stokes", "a polarized mode"),

@@ -53,6 +53,7 @@ const SCENES: &[Compared] = &[
     ("mask_leaf", Some([360, 200, 600, 380]), None),
     ("sphere_grid_envmap", None, None),
     ("spot_textured_constant", Some([160, 160, 480, 400]), None),
+    ("various_emitters", None, None),
     (
         "roughdielectric_matpreview",
         Some([360, 270, 600, 450]),

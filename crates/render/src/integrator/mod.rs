@@ -1,10 +1,12 @@
 //! Integrators: how radiance along a camera ray is estimated.
 //!
 //! Files: `mod.rs` the [`Integrator`] settings and dispatch; `path.rs` the path tracer; `whitted.rs`
-//! the Whitted tracer. Both reach materials only through [`crate::bsdf::Bsdf`]'s `sample`, `eval` and
-//! `pdf`. Must not know: file formats, the film's layout, threads.
+//! the Whitted tracer; `ptracer.rs` the particle (light) tracer, which splats onto the film instead
+//! of estimating camera rays. All reach materials only through [`crate::bsdf::Bsdf`]'s `sample`,
+//! `eval` and `pdf`. Must not know: file formats, the film's layout.
 
 mod path;
+mod ptracer;
 mod whitted;
 
 use std::fmt;
@@ -14,6 +16,8 @@ use crate::Color;
 use crate::core::Ray;
 use crate::error::RenderError;
 use crate::sampling::Sampler;
+use crate::film::Film;
+use crate::render::{RenderSettings, RenderStats};
 use crate::scene::Scene;
 
 /// Which integrator, without its parameters: what a user names to override a scene's choice.
@@ -25,14 +29,17 @@ pub enum IntegratorKind {
     Path,
     /// [`Integrator::Direct`].
     Direct,
+    /// [`Integrator::PTracer`].
+    PTracer,
 }
 
 impl IntegratorKind {
     /// Every kind, in the order the CLI lists them.
-    pub const ALL: [IntegratorKind; 3] = [
+    pub const ALL: [IntegratorKind; 4] = [
         IntegratorKind::Path,
         IntegratorKind::Direct,
         IntegratorKind::Whitted,
+        IntegratorKind::PTracer,
     ];
 
     /// The name the CLI, Python and scene files use.
@@ -41,6 +48,7 @@ impl IntegratorKind {
             IntegratorKind::Whitted => "whitted",
             IntegratorKind::Path => "path",
             IntegratorKind::Direct => "direct",
+            IntegratorKind::PTracer => "ptracer",
         }
     }
 }
@@ -54,12 +62,12 @@ impl fmt::Display for IntegratorKind {
 impl FromStr for IntegratorKind {
     type Err = RenderError;
 
-    /// `path`, `direct` or `whitted`; anything else is an error naming them.
+    /// `path`, `direct`, `whitted` or `ptracer`; anything else is an error naming them.
     fn from_str(s: &str) -> Result<Self, RenderError> {
         IntegratorKind::ALL
             .into_iter()
             .find(|k| k.name() == s)
-            .ok_or_else(|| RenderError::invalid("integrator", s, "path, direct or whitted"))
+            .ok_or_else(|| RenderError::invalid("integrator", s, "path, direct, whitted or ptracer"))
     }
 }
 
@@ -91,6 +99,19 @@ pub enum Integrator {
         /// Hide directly visible emitters (and the environment behind the scene).
         hide_emitters: bool,
     },
+    /// Mitsuba 3's `ptracer`: a particle (light) tracer. Paths start on the lights
+    /// ([`crate::light::Light::sample_emission`]) and every surface vertex is connected to the camera
+    /// and splatted onto the film, carrying importance (`TransportMode::Importance`); emitters seen
+    /// directly are a separate emitter-to-camera connection. `max_depth` and `rr_depth` count as
+    /// in Mitsuba's `ptracer` (roulette from vertices deeper than `rr_depth`).
+    PTracer {
+        /// Longest path in vertices (−1: unbounded; 1: only emitters seen directly).
+        max_depth: i32,
+        /// Depth after which Russian roulette may end a path.
+        rr_depth: u32,
+        /// Hide directly visible emitters.
+        hide_emitters: bool,
+    },
 }
 
 impl Default for Integrator {
@@ -116,6 +137,7 @@ impl Integrator {
             Integrator::Whitted { .. } => IntegratorKind::Whitted,
             Integrator::Path { .. } => IntegratorKind::Path,
             Integrator::Direct { .. } => IntegratorKind::Direct,
+            Integrator::PTracer { .. } => IntegratorKind::PTracer,
         }
     }
 
@@ -141,6 +163,15 @@ impl Integrator {
                 hide_emitters,
             },
             Integrator::Direct { .. } => self,
+            Integrator::PTracer {
+                rr_depth,
+                hide_emitters,
+                ..
+            } => Integrator::PTracer {
+                max_depth,
+                rr_depth,
+                hide_emitters,
+            },
         }
     }
 
@@ -156,6 +187,7 @@ impl Integrator {
             Integrator::Whitted { max_depth } => max_depth as i32,
             Integrator::Path { max_depth, .. } => max_depth,
             Integrator::Direct { .. } => 2,
+            Integrator::PTracer { max_depth, .. } => max_depth,
         };
         let mut it = match kind {
             None => self,
@@ -163,6 +195,11 @@ impl Integrator {
             Some(IntegratorKind::Whitted) => Integrator::whitted(),
             Some(IntegratorKind::Path) => Integrator::default().with_max_depth(depth),
             Some(IntegratorKind::Direct) => Integrator::Direct {
+                hide_emitters: false,
+            },
+            Some(IntegratorKind::PTracer) => Integrator::PTracer {
+                max_depth: depth,
+                rr_depth: 5,
                 hide_emitters: false,
             },
         };
@@ -179,7 +216,35 @@ impl Integrator {
         Ok(it)
     }
 
+    /// Renders with the particle tracer when this is [`Integrator::PTracer`] (`None` for the camera
+    /// integrators, which the render driver runs per camera sample): the film of `settings`' crop
+    /// and sample range, the same bits for any thread count, crop or sample-range split.
+    pub fn render_particles(
+        &self,
+        scene: &Scene,
+        settings: &RenderSettings,
+    ) -> Option<Result<(Film, RenderStats), RenderError>> {
+        match *self {
+            Integrator::PTracer {
+                max_depth,
+                rr_depth,
+                hide_emitters,
+            } => Some(ptracer::render(
+                scene,
+                ptracer::Params {
+                    max_depth,
+                    rr_depth,
+                    hide_emitters,
+                },
+                settings,
+            )),
+            Integrator::Whitted { .. } | Integrator::Path { .. } | Integrator::Direct { .. } => None,
+        }
+    }
+
     /// Estimates the radiance arriving along `ray` (at most `t_max` long), counting traced rays in `rays`.
+    /// For [`Integrator::PTracer`], which has no per-ray estimate, this is the path tracer's with the
+    /// same parameters (the same expected image); [`Integrator::render_particles`] renders it.
     pub fn radiance(
         &self,
         scene: &Scene,
@@ -193,6 +258,22 @@ impl Integrator {
                 whitted::radiance(scene, ray, t_max, max_depth, sampler, rays)
             }
             Integrator::Path {
+                max_depth,
+                rr_depth,
+                hide_emitters,
+            } => path::radiance(
+                scene,
+                ray,
+                t_max,
+                path::Params {
+                    max_depth,
+                    rr_depth,
+                    hide_emitters,
+                },
+                sampler,
+                rays,
+            ),
+            Integrator::PTracer {
                 max_depth,
                 rr_depth,
                 hide_emitters,

@@ -131,7 +131,7 @@ impl fmt::Display for RenderStats {
 }
 
 /// Checks the settings against the camera's image; returns the crop and sample range to render.
-fn validate(
+pub(crate) fn validate(
     camera: &Camera,
     settings: &RenderSettings,
 ) -> Result<([u32; 4], Range<u32>), RenderError> {
@@ -382,6 +382,10 @@ impl<'a> RenderJob<'a> {
     /// Renders: the film of the crop and sample range, and what it cost.
     pub fn run(&self) -> Result<(Film, RenderStats), RenderError> {
         let (scene, integrator) = (self.scene, self.integrator);
+        // The particle tracer splats light paths instead of estimating camera rays.
+        if let Some(result) = integrator.render_particles(scene, &self.settings) {
+            return result;
+        }
         render_with(
             &scene.camera,
             &self.settings,
