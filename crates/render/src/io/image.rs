@@ -148,13 +148,13 @@ pub fn read_exr_rgb(path: &Path) -> Result<Image, RenderError> {
 }
 
 /// Reads a texture as linear RGB: `.exr` through [`read_exr_rgb`] and Radiance `.hdr` (RGBE) through
-/// the `image` crate (both already linear); `.png`, `.jpg` and `.jpeg` through the `image` crate (8 or 16 bits, grey or colour, alpha dropped), decoded from sRGB
+/// the `image` crate (both already linear); `.png`, `.jpg`, `.jpeg` and `.bmp` through the `image` crate (8 or 16 bits, grey or colour, alpha dropped), decoded from sRGB
 /// to linear unless `raw` (for data such as normal or roughness maps, which are stored linearly).
 pub fn read_image_rgb(path: &Path, raw: bool) -> Result<Image, RenderError> {
     match extension(path).as_str() {
         "exr" => read_exr_rgb(path),
         "hdr" => read_hdr(path),
-        "png" | "jpg" | "jpeg" => {
+        "png" | "jpg" | "jpeg" | "bmp" => {
             let decoded = image::ImageReader::open(path)
                 .map_err(|source| RenderError::Io {
                     path: path.to_path_buf(),
@@ -182,7 +182,7 @@ pub fn read_image_rgb(path: &Path, raw: bool) -> Result<Image, RenderError> {
         other => Err(RenderError::Image {
             path: path.to_path_buf(),
             message: format!(
-                "unsupported texture extension {other:?}: expected .exr, .hdr, .png, .jpg or .jpeg"
+                "unsupported texture extension {other:?}: expected .exr, .hdr, .png, .jpg, .jpeg or .bmp"
             ),
         }),
     }
