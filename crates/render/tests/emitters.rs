@@ -59,17 +59,26 @@ fn a_constant_textured_spot_is_the_untextured_spot_bit_for_bit() {
     let mut lit = 0;
     for _ in 0..4000 {
         let p = rng.next_vec3(-4.0, 4.0);
-        let (a, b) = (plain.sample(p, Vec3::ZERO, &[]), textured.sample(p, Vec3::ZERO, &[]));
+        let (a, b) = (
+            plain.sample(p, Vec3::ZERO, &[]),
+            textured.sample(p, Vec3::ZERO, &[]),
+        );
         match (a, b) {
             (Some(a), Some(b)) => {
-                assert_eq!(a.radiance.to_array().map(f32::to_bits), b.radiance.to_array().map(f32::to_bits));
+                assert_eq!(
+                    a.radiance.to_array().map(f32::to_bits),
+                    b.radiance.to_array().map(f32::to_bits)
+                );
                 lit += 1;
             }
             (None, None) => {}
             _ => panic!("one lights {p}, the other does not"),
         }
         let u = Vec2::new(rng.next_f32(), rng.next_f32());
-        let sphere = SceneSphere { center: Vec3::ZERO, radius: 5.0 };
+        let sphere = SceneSphere {
+            center: Vec3::ZERO,
+            radius: 5.0,
+        };
         let (ea, eb) = (
             plain.sample_emission(Vec3::ZERO, u, &[], sphere),
             textured.sample_emission(Vec3::ZERO, u, &[], sphere),
@@ -102,10 +111,17 @@ fn a_textured_spot_lights_the_floor_with_its_texture_by_direction() {
         let p = Vec3::new(a, 0.0, b);
         let ls = spot.sample(p, Vec3::ZERO, &[]).expect("lit");
         let d2 = (Vec3::new(0.0, h, 0.0) - p).length_squared();
-        assert!(close(ls.radiance, i0 * want / d2, 1e-5), "({a}, {b}): {}", ls.radiance);
+        assert!(
+            close(ls.radiance, i0 * want / d2, 1e-5),
+            "({a}, {b}): {}",
+            ls.radiance
+        );
     }
     // Outside the cone: dark.
-    assert!(spot.sample(Vec3::new(1.2 * r, 0.0, 0.0), Vec3::ZERO, &[]).is_none());
+    assert!(
+        spot.sample(Vec3::new(1.2 * r, 0.0, 0.0), Vec3::ZERO, &[])
+            .is_none()
+    );
 }
 
 /// A projector of constant irradiance E0 puts π · scale · E0 / z0² on a plane perpendicular to its
@@ -121,19 +137,38 @@ fn a_projector_puts_constant_irradiance_on_a_perpendicular_plane() {
     let t = z0 * 30f32.to_radians().tan(); // half-width of the image on the plane (aspect 1)
     let mut rng = Pcg32::new(9, 1);
     for _ in 0..200 {
-        let (a, b) = (rng.next_range(-0.99, 0.99) * t, rng.next_range(-0.99, 0.99) * t);
+        let (a, b) = (
+            rng.next_range(-0.99, 0.99) * t,
+            rng.next_range(-0.99, 0.99) * t,
+        );
         let p = Vec3::new(a, 0.0, b);
         let ls = light.sample(p, Vec3::ZERO, &[]).expect("inside the image");
         let cos_incidence = ls.wi.y;
-        assert!(close(ls.radiance * cos_incidence, want, 2e-5), "{p}: {}", ls.radiance * cos_incidence);
+        assert!(
+            close(ls.radiance * cos_incidence, want, 2e-5),
+            "{p}: {}",
+            ls.radiance * cos_incidence
+        );
     }
-    for p in [Vec3::new(1.02 * t, 0.0, 0.0), Vec3::new(0.0, 0.0, -1.02 * t)] {
-        assert!(light.sample(p, Vec3::ZERO, &[]).is_none(), "{p} is outside the image");
+    for p in [
+        Vec3::new(1.02 * t, 0.0, 0.0),
+        Vec3::new(0.0, 0.0, -1.02 * t),
+    ] {
+        assert!(
+            light.sample(p, Vec3::ZERO, &[]).is_none(),
+            "{p} is outside the image"
+        );
     }
     // A 4 × 2 texture: the image is half as tall (along local y = world z) as it is wide.
     let wide = Light::Projector(Projector::new(down_at(z0), bitmap(), 1.0, 60.0).unwrap());
-    assert!(wide.sample(Vec3::new(0.9 * t, 0.0, 0.45 * t), Vec3::ZERO, &[]).is_some());
-    assert!(wide.sample(Vec3::new(0.0, 0.0, 0.55 * t), Vec3::ZERO, &[]).is_none());
+    assert!(
+        wide.sample(Vec3::new(0.9 * t, 0.0, 0.45 * t), Vec3::ZERO, &[])
+            .is_some()
+    );
+    assert!(
+        wide.sample(Vec3::new(0.0, 0.0, 0.55 * t), Vec3::ZERO, &[])
+            .is_none()
+    );
 }
 
 /// Mitsuba's projector fov from a focal length: 50 mm of 35 mm film is a diagonal fov of
@@ -181,7 +216,9 @@ fn a_textured_area_light_is_read_at_the_sampled_uv_and_integrates_to_its_irradia
     let n = 200_000;
     let mut e = Color::ZERO;
     for _ in 0..n {
-        let ls = light.sample(p, rng.next_vec3(0.0, 1.0), &shapes).expect("a sample");
+        let ls = light
+            .sample(p, rng.next_vec3(0.0, 1.0), &shapes)
+            .expect("a sample");
         let q = ls.point.unwrap();
         let o = inv.transform_point3(q);
         let uv = Vec2::new((o.x + 1.0) * 0.5, (o.y + 1.0) * 0.5);
@@ -218,7 +255,12 @@ fn emission_samples_are_consistent_and_carry_each_lights_power() {
         radius: 3.0,
     };
     let disk = PI * sphere.radius * sphere.radius;
-    let (rshape, _) = rect(Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.3, -1.0, 0.2).normalize(), 0.8, 0.5);
+    let (rshape, _) = rect(
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::new(0.3, -1.0, 0.2).normalize(),
+        0.8,
+        0.5,
+    );
     let rect_area = 4.0 * 0.8 * 0.5;
     let shapes = [rshape];
     let (c0, c1) = (Color::new(2.0, 1.0, 0.5), Color::new(0.5, 1.5, 3.0));
@@ -235,7 +277,11 @@ fn emission_samples_are_consistent_and_carry_each_lights_power() {
             let theta = (i as f32 + 0.5) / nt as f32 * PI;
             for j in 0..np {
                 let phi = (j as f32 + 0.5) / np as f32 * 2.0 * PI;
-                let d = Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin());
+                let d = Vec3::new(
+                    theta.sin() * phi.cos(),
+                    theta.cos(),
+                    theta.sin() * phi.sin(),
+                );
                 s += env.eval(d) * theta.sin();
             }
         }
@@ -244,7 +290,9 @@ fn emission_samples_are_consistent_and_carry_each_lights_power() {
     let projector = Projector::new(down_at(2.0), bitmap(), 3.0, 50.0).unwrap();
     let proj_area = projector.image_area();
     let bitmap_mean = {
-        let Texture::Bitmap { image, .. } = bitmap() else { unreachable!() };
+        let Texture::Bitmap { image, .. } = bitmap() else {
+            unreachable!()
+        };
         image.pixels.iter().copied().sum::<Color>() / image.pixels.len() as f32
     };
     let cos_cut = 25f32.to_radians().cos();
@@ -325,12 +373,19 @@ fn emission_samples_are_consistent_and_carry_each_lights_power() {
                 Light::EnvMap(m) => m.eval(-e.d),
             };
             let want = emitted / (e.pdf_pos * e.pdf_dir);
-            assert!(close(e.weight, want, 2e-3), "{name}: weight {} vs {want}", e.weight);
+            assert!(
+                close(e.weight, want, 2e-3),
+                "{name}: weight {} vs {want}",
+                e.weight
+            );
             if let Some(nrm) = e.normal {
                 assert!(e.d.dot(nrm) > 0.0, "{name}: emitted into the back");
             }
         }
         let mean = sum / n as f32;
-        assert!(close(mean, power, 0.015), "{name}: mean weight {mean} vs power {power}");
+        assert!(
+            close(mean, power, 0.015),
+            "{name}: mean weight {mean} vs power {power}"
+        );
     }
 }

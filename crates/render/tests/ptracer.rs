@@ -94,7 +94,11 @@ fn diffuse_scene(res: u32) -> Scene {
         to_uv: glam::Affine2::from_scale(glam::Vec2::splat(2.0)),
     };
     b.emitter(
-        rect(Vec3::new(-1.0, 1.2, -1.0), Vec3::new(0.3, -1.0, 0.6).normalize(), 0.4),
+        rect(
+            Vec3::new(-1.0, 1.2, -1.0),
+            Vec3::new(0.3, -1.0, 0.6).normalize(),
+            0.4,
+        ),
         black,
         checker.clone(),
     )

@@ -134,9 +134,18 @@ impl<'a> Builder<'a> {
         let mm = match &focal {
             Some((s, loc)) => {
                 let t = s.trim();
-                let v = crate::params::parse_f64(t.strip_suffix("mm").unwrap_or(t), loc, "focal_length")?;
+                let v = crate::params::parse_f64(
+                    t.strip_suffix("mm").unwrap_or(t),
+                    loc,
+                    "focal_length",
+                )?;
                 if v <= 0.0 {
-                    return Err(bad(loc, "focal_length", s.clone(), "a length > 0 such as 50mm"));
+                    return Err(bad(
+                        loc,
+                        "focal_length",
+                        s.clone(),
+                        "a length > 0 such as 50mm",
+                    ));
                 }
                 v as f32
             }

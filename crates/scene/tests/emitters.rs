@@ -37,7 +37,10 @@ fn spot_reads_its_projected_texture() {
     let r = 0.2f32;
     let lit = spot.intensity(Vec3::new(r, -2.0, r));
     let dark = spot.intensity(Vec3::new(r, -2.0, -r));
-    assert!((lit.x - 3.0).abs() < 1e-5 && dark == Vec3::ZERO, "{lit} {dark}");
+    assert!(
+        (lit.x - 3.0).abs() < 1e-5 && dark == Vec3::ZERO,
+        "{lit} {dark}"
+    );
     // Mitsuba: "The parameter 'texture' must be spatially varying".
     let e = try_load(&format!(
         r#"<emitter type="spot">{LOOK_DOWN}<rgb name="texture" value="0.5"/></emitter>"#
@@ -65,7 +68,11 @@ fn projector_reads_irradiance_scale_and_field_of_view() {
         let ls = light.sample(p, Vec3::ZERO, &[]).unwrap();
         assert!((ls.radiance.x * ls.wi.y - want).abs() < 1e-4 * want);
     }
-    assert!(light.sample(Vec3::new(1.1 * t, 0.0, 0.0), Vec3::ZERO, &[]).is_none());
+    assert!(
+        light
+            .sample(Vec3::new(1.1 * t, 0.0, 0.0), Vec3::ZERO, &[])
+            .is_none()
+    );
     assert!((pr.image_area() - 4.0 * 30f32.to_radians().tan().powi(2)).abs() < 1e-5);
     // Mitsuba needs an irradiance; fov and focal_length exclude each other.
     assert!(try_load(r#"<emitter type="projector"/>"#).is_err());

@@ -9,6 +9,11 @@
 //!
 //! Large films are compared on a window (the same window of the same film in both renderers).
 //!
+//! `spot_textured_constant` (a bitmap-textured spot) is compared on a window with its own box filter;
+//! `various_emitters` (area emitters with rgb and bitmap radiance, two spots, a projector, a point
+//! light) is rendered with `ptracer` by both renderers; its reference has 4096 spp
+//! (`render_real_scenes.py --ref-spp 4096 various_emitters`): the particle tracer is noisier.
+//!
 //! A scene may be marked with a known renderer gap (a change issue 9 still needs in `crates/render`):
 //! its figures are printed and only a looser mean bound (3%) is asserted, until the renderer change
 //! lands and the mark is removed.

@@ -15,9 +15,9 @@ use std::str::FromStr;
 use crate::Color;
 use crate::core::Ray;
 use crate::error::RenderError;
-use crate::sampling::Sampler;
 use crate::film::Film;
 use crate::render::{RenderSettings, RenderStats};
+use crate::sampling::Sampler;
 use crate::scene::Scene;
 
 /// Which integrator, without its parameters: what a user names to override a scene's choice.
@@ -67,7 +67,9 @@ impl FromStr for IntegratorKind {
         IntegratorKind::ALL
             .into_iter()
             .find(|k| k.name() == s)
-            .ok_or_else(|| RenderError::invalid("integrator", s, "path, direct, whitted or ptracer"))
+            .ok_or_else(|| {
+                RenderError::invalid("integrator", s, "path, direct, whitted or ptracer")
+            })
     }
 }
 
@@ -238,7 +240,9 @@ impl Integrator {
                 },
                 settings,
             )),
-            Integrator::Whitted { .. } | Integrator::Path { .. } | Integrator::Direct { .. } => None,
+            Integrator::Whitted { .. } | Integrator::Path { .. } | Integrator::Direct { .. } => {
+                None
+            }
         }
     }
 

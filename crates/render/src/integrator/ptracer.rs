@@ -255,7 +255,10 @@ impl Ctx<'_> {
                 let to = cam.origin - o;
                 let dist = to.length();
                 acc.rays += 1;
-                if self.scene.occluded(&Ray::new(o, to / dist), dist * (1.0 - 1e-4)) {
+                if self
+                    .scene
+                    .occluded(&Ray::new(o, to / dist), dist * (1.0 - 1e-4))
+                {
                     return;
                 }
                 let v = radiance.eval(a.uv) * (n * cos * cam.weight / a.pdf_area);

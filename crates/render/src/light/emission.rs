@@ -162,7 +162,11 @@ impl Light {
         match self {
             Light::Point { .. } => (1.0, uniform_sphere_pdf()),
             Light::Spot(spot) => {
-                let local = spot.to_world().inverse().transform_vector3(d).normalize_or_zero();
+                let local = spot
+                    .to_world()
+                    .inverse()
+                    .transform_vector3(d)
+                    .normalize_or_zero();
                 let inside = local.z >= spot.cos_cutoff();
                 (
                     1.0,

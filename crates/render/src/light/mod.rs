@@ -309,9 +309,10 @@ impl Light {
     #[inline]
     pub fn is_delta(&self) -> bool {
         match self {
-            Light::Point { .. } | Light::Directional { .. } | Light::Spot(_) | Light::Projector(_) => {
-                true
-            }
+            Light::Point { .. }
+            | Light::Directional { .. }
+            | Light::Spot(_)
+            | Light::Projector(_) => true,
             Light::Area { .. } | Light::Constant { .. } | Light::EnvMap(_) => false,
         }
     }

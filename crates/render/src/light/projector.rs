@@ -169,7 +169,11 @@ impl Projector {
             return Color::ZERO;
         }
         let c = self.irradiance.eval(uv) * (PI * self.scale / denom);
-        if c.is_finite() { c.max(Color::ZERO) } else { Color::ZERO }
+        if c.is_finite() {
+            c.max(Color::ZERO)
+        } else {
+            Color::ZERO
+        }
     }
 
     /// Radiant intensity (W/sr) towards world direction `d`: `π · scale · E(uv) / cos³θ`.
@@ -179,7 +183,11 @@ impl Projector {
             return Color::ZERO;
         };
         let c = self.irradiance.eval(uv) * (PI * self.scale / (local.z * local.z * local.z));
-        if c.is_finite() { c.max(Color::ZERO) } else { Color::ZERO }
+        if c.is_finite() {
+            c.max(Color::ZERO)
+        } else {
+            Color::ZERO
+        }
     }
 
     /// An emitted direction: `(world direction, power weight = I(d)/pdf(d), solid-angle pdf)`. The
@@ -201,8 +209,11 @@ impl Projector {
         let a = self.image_area();
         let weight = self.irradiance.eval(uv) * (PI * self.scale * a / p_uv);
         let pdf = p_uv / (a * local.z * local.z * local.z);
-        (weight.is_finite() && pdf.is_finite() && d != Vec3::ZERO)
-            .then_some((d, weight.max(Color::ZERO), pdf))
+        (weight.is_finite() && pdf.is_finite() && d != Vec3::ZERO).then_some((
+            d,
+            weight.max(Color::ZERO),
+            pdf,
+        ))
     }
 
     /// The solid-angle density of [`Projector::sample_direction`] at world direction `d`.
