@@ -22,6 +22,8 @@ pub enum IntegratorName {
     Path,
     /// Direct illumination only (Mitsuba's `direct`): emitter and BSDF samples with MIS.
     Direct,
+    /// Particle (light) tracing, Mitsuba's `ptracer`: light paths splatted onto the film.
+    Ptracer,
 }
 
 /// Arguments of `snell render`.
@@ -195,6 +197,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             IntegratorName::Whitted => IntegratorKind::Whitted,
             IntegratorName::Path => IntegratorKind::Path,
             IntegratorName::Direct => IntegratorKind::Direct,
+            IntegratorName::Ptracer => IntegratorKind::PTracer,
         }),
         max_depth: args.max_depth,
         spp: args.spp,

@@ -444,7 +444,7 @@ impl Camera {
 
     fn importance_local(&self, local: Vec3) -> Option<(Vec2, f32)> {
         let ct = local.z;
-        if !(ct > 0.0) {
+        if ct.is_nan() || ct <= 0.0 {
             return None;
         }
         let (x, y) = (local.x / ct, local.y / ct);

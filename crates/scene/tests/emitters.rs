@@ -45,8 +45,7 @@ fn spot_reads_its_projected_texture() {
     let e = try_load(&format!(
         r#"<emitter type="spot">{LOOK_DOWN}<rgb name="texture" value="0.5"/></emitter>"#
     ))
-    .err()
-    .expect("a constant spot texture is rejected");
+    .expect_err("a constant spot texture is rejected");
     assert!(e.to_string().contains("spatially varying"), "{e}");
 }
 

@@ -4,7 +4,7 @@
 //! exist: a missing folder is a failure, not a skip.
 
 /// Plugins whose absence may stop a real scene: the materials and media issues' plugins, and the
-/// renderer features listed as needed (cylinder, instancing, spot/projector lights, ptracer, …).
+/// renderer features listed as needed (cylinder, instancing, …).
 const EXPECTED_BLOCKERS: &[&str] = &[
     // materials issue
     "roughdielectric",
@@ -28,9 +28,6 @@ const EXPECTED_BLOCKERS: &[&str] = &[
     "cylinder",
     "shapegroup",
     "instance",
-    "spot",
-    "projector",
-    "ptracer",
 ];
 
 mod common;

@@ -240,7 +240,7 @@ impl Ctx<'_> {
                     return;
                 };
                 let a = shape.sample_area(u);
-                if !(a.pdf_area > 0.0) {
+                if a.pdf_area.is_nan() || a.pdf_area <= 0.0 {
                     return;
                 }
                 let Some(cam) = self.camera.sample_direction(a.p) else {
@@ -272,7 +272,7 @@ impl Ctx<'_> {
                 let Some((film, we)) = self.camera.importance(ls.wi) else {
                     return;
                 };
-                if !(ls.pdf > 0.0) {
+                if ls.pdf.is_nan() || ls.pdf <= 0.0 {
                     return;
                 }
                 acc.rays += 1;

@@ -102,7 +102,7 @@ impl Light {
             Light::Area { shape, radiance } => {
                 let shape = shapes.get(*shape as usize)?;
                 let a = shape.sample_area(u_pos);
-                if !(a.pdf_area > 0.0) {
+                if a.pdf_area.is_nan() || a.pdf_area <= 0.0 {
                     return None;
                 }
                 let local = cosine_hemisphere(u_dir);

@@ -165,7 +165,7 @@ impl Projector {
         let to_p = p - self.position;
         let cos = self.axis.dot(to_p.normalize_or_zero());
         let denom = local.z * local.z * cos;
-        if !(denom > 0.0) {
+        if denom.is_nan() || denom <= 0.0 {
             return Color::ZERO;
         }
         let c = self.irradiance.eval(uv) * (PI * self.scale / denom);
@@ -196,7 +196,7 @@ impl Projector {
     /// (Mitsuba's `sample_ray`).
     pub fn sample_direction(&self, u: Vec2) -> Option<(Vec3, Color, f32)> {
         let (uv, p_uv) = self.sampler.sample(u);
-        if !(p_uv > 0.0) {
+        if p_uv.is_nan() || p_uv <= 0.0 {
             return None;
         }
         let local = Vec3::new(
