@@ -25,6 +25,7 @@
 
 mod build;
 pub mod error;
+pub mod memory;
 pub mod metals;
 mod params;
 pub mod plugins;
@@ -105,6 +106,9 @@ fn build(
     resolver: Resolver,
     options: &LoadOptions,
 ) -> Result<(Scene, Vec<Warning>), SceneError> {
+    let base = root.loc.file.parent().map(Path::to_path_buf);
+    let need = memory::estimate(&root, &resolver, options.resolution, base.as_deref());
+    memory::check(&need, options.max_memory, &root.loc)?;
     let mut ids = HashMap::new();
     collect_ids(&root, &mut ids)?;
     let (built, w) = build::Builder::new(name, &ids, resolver)
@@ -168,6 +172,15 @@ pub struct LoadOptions {
     /// previews): the camera's field of view follows the new aspect ratio as in Mitsuba
     /// (`fov_axis`). Each side must be 1 ..= 32768, as the film's own values.
     pub resolution: Option<(u32, u32)>,
+    /// The most memory the scene may need (`snell render --max-memory`), in bytes; `None`: the
+    /// memory available to the process (its cgroup's limit, else the system's `MemAvailable`). A
+    /// scene estimated to need more is refused before its meshes and textures are read
+    /// ([`estimate_memory`]).
+    pub max_memory: Option<u64>,
+    /// Absolute path prefixes to replace, `(from, to)`, the first match wins: a file the scene names
+    /// by an absolute path under `from` is read from under `to` (`snell.distributed` ships such
+    /// files to its workers and remaps them there).
+    pub remap: Vec<(PathBuf, PathBuf)>,
 }
 
 /// [`load_file`] with [`LoadOptions`].
@@ -176,22 +189,59 @@ pub fn load_file_with(
     defines: &[(String, String)],
     options: &LoadOptions,
 ) -> Result<(Scene, Vec<Warning>), SceneError> {
+    load_file_sources(path, defines, options).map(|(scene, warnings, _)| (scene, warnings))
+}
+
+/// [`load_file_with`], also returning the files the scene was read from: the scene file first, then
+/// every existing file a name in it resolved to (includes, spectrum files, meshes, textures), each
+/// once, in the order they were looked up. `snell render --checkpoint` digests them, so that a
+/// checkpoint is not resumed with a changed scene.
+pub fn load_file_sources(
+    path: impl AsRef<Path>,
+    defines: &[(String, String)],
+    options: &LoadOptions,
+) -> Result<(Scene, Vec<Warning>, Vec<PathBuf>), SceneError> {
     let path = path.as_ref();
     let mut reader = xml::Reader::new(defines);
-    let (root, resolver) = reader.read_file(path, None, &Resolver::default())?;
+    let start = Resolver::with_remap(options.remap.clone());
+    let (root, resolver) = reader.read_file(path, None, &start)?;
     reader.finish(&root.loc);
     let name = path
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("scene")
         .to_string();
-    build(
+    let found = resolver.clone();
+    let (scene, warnings) = build(
         root,
         name,
         std::mem::take(&mut reader.warnings),
         resolver,
         options,
-    )
+    )?;
+    let mut sources = vec![path.to_path_buf()];
+    sources.extend(found.found_files().into_iter().filter(|p| p != path));
+    Ok((scene, warnings, sources))
+}
+
+/// Estimates the memory the scene file needs (by part), reading only its XML and its files' headers;
+/// [`load_file_with`] refuses a scene whose estimate exceeds [`LoadOptions::max_memory`] or the
+/// memory available to the process.
+pub fn estimate_memory(
+    path: impl AsRef<Path>,
+    defines: &[(String, String)],
+    options: &LoadOptions,
+) -> Result<memory::MemoryEstimate, SceneError> {
+    let path = path.as_ref();
+    let mut reader = xml::Reader::new(defines);
+    let start = Resolver::with_remap(options.remap.clone());
+    let (root, resolver) = reader.read_file(path, None, &start)?;
+    Ok(memory::estimate(
+        &root,
+        &resolver,
+        options.resolution,
+        path.parent(),
+    ))
 }
 
 /// Loads a scene from a string. `file` names it in messages (and gives the scene its name);

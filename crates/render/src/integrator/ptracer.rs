@@ -60,6 +60,25 @@ struct Acc {
     film: Film,
     rays: u64,
     nonfinite: u64,
+    /// A failed merge (a pixel overflowing the fixed-point sums).
+    error: Option<RenderError>,
+}
+
+impl Acc {
+    /// Adds `other` in (integer sums: the order does not change the bits).
+    fn absorb(mut self, other: Acc) -> Acc {
+        if self.error.is_none() {
+            self.error = other.error;
+        }
+        if self.error.is_none()
+            && let Err(e) = self.film.merge(&other.film)
+        {
+            self.error = Some(e);
+        }
+        self.rays += other.rays;
+        self.nonfinite += other.nonfinite;
+        self
+    }
 }
 
 pub(super) fn render(
@@ -119,6 +138,7 @@ pub(super) fn render(
         film: empty.clone(),
         rays: 0,
         nonfinite: 0,
+        error: None,
     };
     let run = |acc: &mut Acc, (s, y0): (u32, u32)| {
         for y in y0..(y0 + ROWS_PER_CHUNK).min(h) {
@@ -129,7 +149,8 @@ pub(super) fn render(
         }
     };
     #[cfg(feature = "parallel")]
-    let accs: Vec<Acc> = {
+    let total: Acc = {
+        // Films are reduced as the work finishes, so only a few whole-image films live at once.
         let work = || {
             items
                 .par_iter()
@@ -137,7 +158,7 @@ pub(super) fn render(
                     run(&mut acc, item);
                     acc
                 })
-                .collect::<Vec<Acc>>()
+                .reduce(new_acc, Acc::absorb)
         };
         match settings.threads {
             Some(n) => rayon::ThreadPoolBuilder::new()
@@ -151,27 +172,32 @@ pub(super) fn render(
         }
     };
     #[cfg(not(feature = "parallel"))]
-    let accs: Vec<Acc> = {
+    let total: Acc = {
         let mut acc = new_acc();
         for &item in &items {
             run(&mut acc, item);
         }
-        vec![acc]
+        acc
     };
-    let mut film = Film::with_margin(w, h, crop, margin)?;
-    let mut stats = RenderStats {
+    if let Some(e) = total.error {
+        return Err(e);
+    }
+    let mut film = total.film;
+    let stats = RenderStats {
         samples: u64::from(samples.end - samples.start) * u64::from(w) * u64::from(h),
+        rays: total.rays,
+        nonfinite: total.nonfinite,
         ..RenderStats::default()
     };
-    for acc in &accs {
-        film.merge(&acc.film)?;
-        stats.rays += acc.rays;
-        stats.nonfinite += acc.nonfinite;
-    }
     // The data window stays the whole image (as a splatting filter's margin, only larger).
     film.set_provenance(settings.seed, samples);
-    stats.seconds = start.seconds();
-    Ok((film, stats))
+    Ok((
+        film,
+        RenderStats {
+            seconds: start.seconds(),
+            ..stats
+        },
+    ))
 }
 
 struct Ctx<'a> {
