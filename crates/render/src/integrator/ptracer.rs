@@ -66,6 +66,7 @@ struct Acc {
 
 impl Acc {
     /// Adds `other` in (integer sums: the order does not change the bits).
+    #[cfg(feature = "parallel")]
     fn absorb(mut self, other: Acc) -> Acc {
         if self.error.is_none() {
             self.error = other.error;
