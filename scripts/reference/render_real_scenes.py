@@ -34,6 +34,7 @@ SCENES = {
     "sphere_grid_envmap": None,
     "spot_textured_constant": (160, 160, 480, 400),
     "various_emitters": None,
+    "instancing_shapegroup": None,
 }
 
 

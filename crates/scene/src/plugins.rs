@@ -290,14 +290,39 @@ pub static PLUGINS: &[Plugin] = &[
             SILHOUETTE,
         ],
     ),
-    later(Shape, "cylinder", RENDERER),
-    later(Shape, "shapegroup", RENDERER),
-    later(Shape, "instance", RENDERER),
+    yes(
+        Shape,
+        "cylinder",
+        &[
+            r("p0"),
+            r("p1"),
+            r("radius"),
+            r("to_world"),
+            r("flip_normals"),
+            SILHOUETTE,
+        ],
+    ),
+    yes(Shape, "shapegroup", &[]),
+    yes(Shape, "instance", &[r("to_world"), SILHOUETTE]),
     later(Shape, "bsplinecurve", RENDERER),
     later(Shape, "linearcurve", RENDERER),
-    later(Shape, "sdfgrid", RENDERER),
-    later(Shape, "ellipsoids", RENDERER),
-    later(Shape, "ellipsoidsmesh", RENDERER),
+    later(
+        Shape,
+        "sdfgrid",
+        "a signed-distance-grid intersector (a renderer feature)",
+    ),
+    later(
+        Shape,
+        "ellipsoids",
+        "clouds of Gaussian ellipsoids (PLY or tensor data, backface-culled) and the volumetric \
+         primitive integrators they are made for (a renderer feature)",
+    ),
+    later(
+        Shape,
+        "ellipsoidsmesh",
+        "clouds of Gaussian ellipsoids (PLY or tensor data, tessellated) and the volumetric \
+         primitive integrators they are made for (a renderer feature)",
+    ),
     later(Shape, "merge", RENDERER),
     later(Shape, "blender", "Blender's in-memory meshes (Python only)"),
     // ----- BSDFs
@@ -575,7 +600,7 @@ pub static PLUGINS: &[Plugin] = &[
             warn("component_format", "snell writes 32-bit float EXR"),
             warn(
                 "sample_border",
-                "snell's filter importance sampling needs no border",
+                "snell samples only the film's own pixels (Mitsuba's default, false), so with true the image's edge pixels lack the splats of samples beyond the edge",
             ),
             warn("compensate", "snell accumulates exactly (fixed point)"),
             warn("banner", "snell draws no banner"),

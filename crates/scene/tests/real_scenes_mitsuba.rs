@@ -59,6 +59,7 @@ const SCENES: &[Compared] = &[
     ("sphere_grid_envmap", None, None),
     ("spot_textured_constant", Some([160, 160, 480, 400]), None),
     ("various_emitters", None, None),
+    ("instancing_shapegroup", None, None),
     (
         "roughdielectric_matpreview",
         Some([360, 270, 600, 450]),
