@@ -27,6 +27,8 @@ pub enum IntegratorName {
     Path,
     /// Direct illumination only (Mitsuba's `direct`): emitter and BSDF samples with MIS.
     Direct,
+    /// Particle (light) tracing, Mitsuba's `ptracer`: light paths splatted onto the film.
+    Ptracer,
 }
 
 /// Arguments of `snell render`.
@@ -297,6 +299,7 @@ pub fn run(args: &RenderArgs) -> Result<Option<u8>> {
             IntegratorName::Whitted => IntegratorKind::Whitted,
             IntegratorName::Path => IntegratorKind::Path,
             IntegratorName::Direct => IntegratorKind::Direct,
+            IntegratorName::Ptracer => IntegratorKind::PTracer,
         }),
         max_depth: args.max_depth,
         // A time limit without --spp takes as many samples as fit.

@@ -15,7 +15,7 @@ use snell_render::core::image::Image;
 use snell_render::film::Filter;
 use snell_render::integrator::Integrator;
 use snell_render::io::{read_exr_rgb, read_image_rgb};
-use snell_render::light::{EnvMap, Light, Spot};
+use snell_render::light::{EnvMap, Light};
 use snell_render::render::{MAX_SPP, RenderSettings};
 use snell_render::scene::{Scene, SceneBuilder};
 use snell_render::shape::Shape;
@@ -31,6 +31,8 @@ mod bsdf_layered;
 mod bsdf_principled;
 #[path = "bsdf_rough.rs"]
 mod bsdf_rough;
+#[path = "emitters.rs"]
+mod emitters;
 #[path = "shapes.rs"]
 mod shapes;
 
@@ -120,6 +122,7 @@ plugin_enum!(
         Directional = "directional",
         EnvMap = "envmap",
         Spot = "spot",
+        Projector = "projector",
     }
 );
 
@@ -682,6 +685,12 @@ impl<'a> Builder<'a> {
                 hide_emitters: p.bool("hide_emitters", false)?,
             },
             "whitted" => Integrator::whitted().with_max_depth(depth(16)? as i32),
+            // Mitsuba's particle tracer: max_depth −1, rr_depth 5, as `path`.
+            "ptracer" => Integrator::PTracer {
+                max_depth: depth(-1)? as i32,
+                rr_depth: p.int("rr_depth", 5, 0..=1_000_000)? as u32,
+                hide_emitters: p.bool("hide_emitters", false)?,
+            },
             // Mitsuba's moment integrator writes, for each nested integrator, its image and the
             // images' second moments as extra channels. snell renders the (first) nested
             // integrator's image and does not write the moment channels.
@@ -1105,7 +1114,7 @@ impl<'a> Builder<'a> {
 
     /// A shape (not a group or an instance, which are errors here: inside a group they would nest)
     /// with its material and, if it emits, its radiance.
-    fn shape_parts(&mut self, e: &'a Elem) -> Result<(Shape, u32, Option<Color>), SceneError> {
+    fn shape_parts(&mut self, e: &'a Elem) -> Result<(Shape, u32, Option<Texture>), SceneError> {
         let spec = plugin_type(e)?;
         let ty = spec.name;
         // Before any parameter is read (a group or an instance has none of a shape's).
@@ -1183,7 +1192,7 @@ impl<'a> Builder<'a> {
         Ok((shape, material, radiance))
     }
 
-    fn area(&mut self, e: &'a Elem) -> Result<Color, SceneError> {
+    fn area(&mut self, e: &'a Elem) -> Result<Texture, SceneError> {
         let spec = plugin_type(e)?;
         let ty = spec.name;
         if ty != "area" {
@@ -1195,18 +1204,7 @@ impl<'a> Builder<'a> {
             });
         }
         let p = self.params(e, spec)?;
-        if p.named_object("radiance")
-            .is_some_and(|o| o.elem.tag == "texture")
-        {
-            return Err(unsupported(
-                &p.loc_of("radiance"),
-                "a textured area emitter 'radiance'",
-                Some("give a constant <rgb> or <spectrum>"),
-            ));
-        }
-        let r = p
-            .color_opt("radiance", Role::Emission)?
-            .ok_or_else(|| missing(&p, "radiance"))?;
+        let r = self.area_radiance(&p)?;
         p.finish(&mut self.warnings)?;
         Ok(r)
     }
@@ -1274,31 +1272,8 @@ impl<'a> Builder<'a> {
                 let image = self.image(&file, false, &loc, "envmap")?;
                 Light::EnvMap(EnvMap::new(image, tw, scale).map_err(render_err(&e.loc))?)
             }
-            // Mitsuba's spot: cutoff_angle 20°, beam_width ¾ of it, shining along to_world's +z.
-            EmitterPlugin::Spot => {
-                if let Some(t) = p.named_object("texture") {
-                    return Err(SceneError::Unsupported {
-                        location: t.loc.clone(),
-                        what: "parameter 'texture' of emitter 'spot' (a projected texture)".into(),
-                        hint: None,
-                    });
-                }
-                let cutoff = p.float_checked(
-                    "cutoff_angle",
-                    20.0,
-                    |a| a > 0.0 && a < 90.0,
-                    "an angle in (0°, 90°)",
-                )?;
-                let beam = p.float_checked(
-                    "beam_width",
-                    cutoff * 0.75,
-                    |b| b > 0.0 && b <= cutoff,
-                    "an angle in (0°, cutoff_angle]",
-                )?;
-                let intensity = p.color("intensity", Color::ONE, Role::Emission)?;
-                let tw = p.transform("to_world")?;
-                Light::Spot(Spot::new(tw, intensity, cutoff, beam).map_err(render_err(&e.loc))?)
-            }
+            EmitterPlugin::Spot => self.spot_light(&p, e)?,
+            EmitterPlugin::Projector => self.projector_light(&p, e)?,
         };
         p.finish(&mut self.warnings)?;
         self.b.light(light).map_err(render_err(&e.loc))?;

@@ -4,7 +4,7 @@
 //! exist: a missing folder is a failure, not a skip.
 
 /// Plugins whose absence may stop a real scene: the materials and media issues' plugins, and the
-/// renderer features listed as needed (spot/projector lights, ptracer, …).
+/// renderer features listed as needed (…).
 const EXPECTED_BLOCKERS: &[&str] = &[
     // materials issue
     "roughdielectric",
@@ -24,10 +24,6 @@ const EXPECTED_BLOCKERS: &[&str] = &[
     "volpath",
     "volpathmis",
     "<medium>",
-    // renderer features
-    "spot",
-    "projector",
-    "ptracer",
 ];
 
 mod common;
