@@ -206,13 +206,13 @@ fn parse_samples(s: &str) -> Result<Range<u32>, String> {
 /// Loads the scene to render: the built-in showcase, or a Mitsuba 3 XML scene file (with the `-D`
 /// definitions). The loader's warnings go to stderr; its errors are bad input (exit code 2).
 ///
-/// Also returns the digest of the files the scene was read from (for checkpoints).
+/// Also returns the files the scene was read from (none for the showcase), for checkpoints' digest.
 fn load_scene(
     path: Option<&Path>,
     defines: &[(String, String)],
     res: Option<(u32, u32)>,
     max_memory: Option<u64>,
-) -> Result<(Scene, String)> {
+) -> Result<(Scene, Option<Vec<PathBuf>>)> {
     match path {
         None => {
             if res.is_some() {
@@ -226,7 +226,7 @@ fn load_scene(
                 )));
             }
             let scene = snell_render::showcase::showcase().map_err(bad_input)?;
-            Ok((scene, checkpoint::showcase_digest()))
+            Ok((scene, None))
         }
         Some(p) => {
             let (scene, warnings, sources) = snell_scene::load_file_sources(
@@ -242,7 +242,7 @@ fn load_scene(
             for w in &warnings {
                 eprintln!("warning: {w}");
             }
-            Ok((scene, checkpoint::digest(&sources)?))
+            Ok((scene, Some(sources)))
         }
     }
 }
@@ -282,7 +282,7 @@ pub fn run(args: &RenderArgs) -> Result<Option<u8>> {
         fill_from_checkpoint(&mut args_now, meta)?;
     }
     let args = &args_now;
-    let (scene, digest) = load_scene(
+    let (scene, sources) = load_scene(
         args.scene.as_deref(),
         &args.define,
         args.res,
@@ -332,6 +332,12 @@ pub fn run(args: &RenderArgs) -> Result<Option<u8>> {
 
     let (w, h) = (scene.camera.width(), scene.camera.height());
     let crop = job.settings.crop.unwrap_or([0, 0, w, h]);
+    // The digest reads every file of the scene again: only checkpoints need it.
+    let digest = match (&sources, args.checkpoint.is_some() || args.resume.is_some()) {
+        (_, false) => String::new(),
+        (None, true) => checkpoint::showcase_digest(),
+        (Some(files), true) => checkpoint::digest(files)?,
+    };
     let meta = checkpoint::Meta {
         version: env!("CARGO_PKG_VERSION").to_string(),
         scene: args

@@ -265,19 +265,8 @@ impl Integrator {
                 max_depth,
                 rr_depth,
                 hide_emitters,
-            } => path::radiance(
-                scene,
-                ray,
-                t_max,
-                path::Params {
-                    max_depth,
-                    rr_depth,
-                    hide_emitters,
-                },
-                sampler,
-                rays,
-            ),
-            Integrator::PTracer {
+            }
+            | Integrator::PTracer {
                 max_depth,
                 rr_depth,
                 hide_emitters,
