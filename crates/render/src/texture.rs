@@ -39,9 +39,7 @@ impl Texture {
                 color1,
                 to_uv,
             } => {
-                let p = to_uv.transform_point2(uv);
-                let (fu, fv) = (p.x - p.x.floor(), p.y - p.y.floor());
-                if (fu < 0.5) == (fv < 0.5) {
+                if checker_first(to_uv.transform_point2(uv)) {
                     *color0
                 } else {
                     *color1
@@ -53,8 +51,27 @@ impl Texture {
 
     /// The value for a float slot (a roughness): the value itself for a grey texture, the luminance
     /// (Rec. 709 weights, which sum to 1) for a colour one, as Mitsuba's `Texture::eval_1`.
+    ///
+    /// A `checkerboard` in a float slot is `color1` where its colour lookup is `color0`, and the
+    /// other way round: Mitsuba 3.9.1's float lookup of a checkerboard tests the squares the other
+    /// way round from its colour lookup (`mi.Texture.eval_1` against `eval` at (0.25, 0.25):
+    /// 0.8 = color1 against 0.05 = color0). Scenes written for Mitsuba look as they do with that,
+    /// so snell follows it.
     pub fn eval_1(&self, uv: Vec2) -> f32 {
-        let c = self.eval(uv);
+        let c = match self {
+            Texture::Checkerboard {
+                color0,
+                color1,
+                to_uv,
+            } => {
+                if checker_first(to_uv.transform_point2(uv)) {
+                    *color1
+                } else {
+                    *color0
+                }
+            }
+            Texture::Constant(_) | Texture::Bitmap { .. } => self.eval(uv),
+        };
         // Exactly the value for grey, where the weighted sum could round away from it.
         if c.x == c.y && c.y == c.z {
             c.x
@@ -91,6 +108,14 @@ impl Texture {
                 .fold(0.0f32, |m, p| m.max(p.max_element())),
         }
     }
+}
+
+/// Whether `p` (after `to_uv`) lies in a square of the checkerboard's first colour: both
+/// fractional parts above ½ or both not, as Mitsuba's `checkerboard` (½ itself counts as below).
+#[inline]
+fn checker_first(p: Vec2) -> bool {
+    let (fu, fv) = (p.x - p.x.floor(), p.y - p.y.floor());
+    (fu > 0.5) == (fv > 0.5)
 }
 
 /// Rec. 709 luminance of linear RGB.
@@ -142,6 +167,35 @@ impl Texture {
         match self {
             Texture::Bitmap { image, .. } => (image.width.max(1), image.height.max(1)),
             Texture::Constant(_) | Texture::Checkerboard { .. } => (1, 1),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The squares as Mitsuba 3.9.1 gives them (`scripts/reference/checkerboard_values.py`): the
+    /// colour lookup is `color0` at (0.25, 0.25) and (0.75, 0.75) and `color1` at (0.75, 0.25)
+    /// and (0.25, 0.75); the float lookup is the other way round.
+    #[test]
+    fn checkerboard_squares_as_mitsuba() {
+        let t = Texture::Checkerboard {
+            color0: Color::splat(0.05),
+            color1: Color::splat(0.8),
+            to_uv: Affine2::IDENTITY,
+        };
+        for (uv, first) in [
+            ((0.25, 0.25), true),
+            ((0.75, 0.25), false),
+            ((0.25, 0.75), false),
+            ((0.75, 0.75), true),
+            ((1.25, -0.75), true),
+        ] {
+            let uv = Vec2::new(uv.0, uv.1);
+            let (c, f) = if first { (0.05, 0.8) } else { (0.8, 0.05) };
+            assert_eq!(t.eval(uv), Color::splat(c), "colour at {uv}");
+            assert_eq!(t.eval_1(uv), f, "float at {uv}");
         }
     }
 }

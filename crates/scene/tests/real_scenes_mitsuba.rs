@@ -37,16 +37,11 @@
 //! tiny, very bright emitters of `veach_mis_roughconductor` (46 pixels) came out 5% darker than
 //! Mitsuba's splatted reconstruction. snell's film now splats as Mitsuba does (`crates/render/src/film`).
 //!
-//! Marked gap:
-//!
-//! - `principled_textured_sphere` (48 × 48, whole film; 2026-12-15): means −1.1%, −1.7%, −2.5% at
-//!   64 spp (−0.6%, −0.5%, −1.4% at 1024 spp), RMSE ratio 3.37. Not the principled BSDF: its eval
-//!   and pdf equal Mitsuba's own at 210 direction pairs (`crates/render/tests/bsdf_principled.rs`),
-//!   and in edited copies of the scene (1024 spp in both renderers) a diffuse sphere agrees within
-//!   +0.09% and a principled one with roughness 0.6 within +0.08%, while a GGX `roughconductor` at
-//!   the scene's α = 0.15² is off by −2.7%, −3.5%, −4.3%, −11% at the brightest highlight pixel, as
-//!   the principled sphere is (−11% there too): the sharp highlights of the lights on the
-//!   smooth-shaded obj sphere differ.
+//! `principled_textured_sphere` was marked until 2026-12-15 (means −1.1%, −1.7%, −2.5%, RMSE ratio
+//! 3.37): its four float parameters are checkerboards, and Mitsuba 3.9.1's float lookup of a
+//! checkerboard gives the other colour than its colour lookup does
+//! (`scripts/reference/checkerboard_values.py`); snell's `Texture::eval_1` now does the same, and
+//! the scene agrees (−0.10% at 1024 spp in both renderers).
 //!
 //! `blendbsdf_gold_roughplastic` loads and has references (`real_blendbsdf_gold_roughplastic_*`,
 //! the matpreview window) but is not compared: snell's mean is +10.5% (worst channel) above
@@ -55,11 +50,13 @@
 //! within 0.002%, with 1 (the gold conductor alone) within 0.12%, and snell's bitmap weight equals
 //! Mitsuba's (mean 0.2614 against 0.2611, the same values at sample points); with weight 0.5 snell
 //! is +41% above Mitsuba, at the average of the two. Mitsuba 3.9.1's `blendbsdf` itself is not that
-//! average when one side is a delta lobe: sampled through `mi.BSDF.sample` at 40° (20 000 samples),
-//! its mean weight is 0.257 against 0.040 for the roughplastic and 0.966 for the conductor, and a
-//! conductor sample carries weight 0.5·F instead of F (the blend weight applied, the choice
-//! probability not divided out), so its delta share counts w² instead of w. Agreeing with Mitsuba
-//! here means copying that behaviour into `Blend`; not done.
+//! average when one side is a delta lobe (`scripts/reference/blendbsdf_sample.py`): a sample of the
+//! conductor's mirror direction weighs (w·F + (1 − w)·f₀(wo)·cos)/(w + (1 − w)·pdf₀(wo)), the rough
+//! lobe's value and density at that direction mixed in with the delta's density counted as 1,
+//! instead of F; at w = 0.5 and 40° its mean sample weight (the albedo its path tracer sees) is
+//! (0.618, 0.579, 0.468) while its own `eval` and `pdf` blend the two albedos to (0.736, 0.654,
+//! 0.419). snell's `Blend` is the blend its documentation and `eval` define; agreeing with Mitsuba
+//! here would mean copying that inconsistency into `Blend`: not done, a decision left open.
 //!
 mod common;
 
@@ -84,16 +81,7 @@ const SCENES: &[Compared] = &[
     ("spot_textured_constant", Some([160, 160, 480, 400]), None),
     ("various_emitters", None, None),
     ("instancing_shapegroup", None, None),
-    (
-        "principled_textured_sphere",
-        None,
-        Some(
-            "the sharp highlights on the smooth-shaded obj sphere: a GGX roughconductor with the \
-             same alpha in an edited copy is as far off (-2.7% to -4.3% at 1024 spp, -11% at the \
-             brightest pixel), while the principled eval and pdf equal Mitsuba's to 1e-4 \
-             (render tests) and the rough (roughness 0.6) variant agrees within 0.08%",
-        ),
-    ),
+    ("principled_textured_sphere", None, None),
     (
         "roughdielectric_matpreview",
         Some([360, 270, 600, 450]),
