@@ -5,6 +5,12 @@
 - meshes/lens.obj: a biconvex lens (two spherical caps of radius R meeting at a rim of radius a),
   with per-vertex normals, as a closed surface (counter-clockwise = outside).
 - meshes/gem.ply: a brilliant-cut-like gem (a crown, a girdle and a pavilion), flat-faced, ASCII PLY.
+- meshes/cup.obj: a square glass cup (a box with an open-topped cavity) as one closed surface, normals
+  out of the glass, for glass_of_water_nested.xml; and the same cup cut where the water meets it, as
+  glass_of_water_cup.xml models it with four explicit surfaces: cup_outside.obj (outside and rim,
+  glass|air), cup_inside_air.obj (the cavity walls above the water, glass|air),
+  cup_inside_water.obj (the walls below the water and the cavity floor, glass|water, normals into
+  the water) and water_top.obj (the water's surface, normal up into the air).
 """
 import math
 import os
@@ -101,7 +107,90 @@ def gem(path, n=8):
             f.write("3 %d %d %d\n" % t)
 
 
+# The cup: outer half-width A, cavity half-width B, glass from y = Y0 to Y1, cavity floor at YB, water
+# level W (keep in sync with the water cube of glass_of_water_nested.xml).
+CUP = dict(A=0.6, B=0.5, Y0=0.005, Y1=1.505, YB=0.205, W=1.1)
+
+
+def write_obj(path, quads, comment):
+    """Quads given counter-clockwise seen from the side their normal points to, with that normal's
+    expected direction; vertices shared by position, two triangles per quad, flat (no normals)."""
+    index, verts, faces = {}, [], []
+
+    def vid(p):
+        if p not in index:
+            index[p] = len(verts) + 1
+            verts.append(p)
+        return index[p]
+
+    for q, want in quads:
+        e1 = [q[1][i] - q[0][i] for i in range(3)]
+        e2 = [q[2][i] - q[0][i] for i in range(3)]
+        n = (e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0])
+        assert sum(n[i] * want[i] for i in range(3)) > 0, (q, want, n)
+        ids = [vid(p) for p in q]
+        faces.append((ids[0], ids[1], ids[2]))
+        faces.append((ids[0], ids[2], ids[3]))
+    with open(path, "w") as f:
+        f.write(f"# {comment}\n")
+        for v in verts:
+            f.write("v %.6f %.6f %.6f\n" % v)
+        for t in faces:
+            f.write("f %d %d %d\n" % t)
+
+
+def box_side(h, y0, y1, outward):
+    """The four vertical walls of the square |x|, |z| <= h between y0 and y1, facing out of the square
+    (outward) or into it."""
+    quads = []
+    for sx, sz, nrm in [(1, 0, (1, 0, 0)), (-1, 0, (-1, 0, 0)), (0, 1, (0, 0, 1)), (0, -1, (0, 0, -1))]:
+        if sx:
+            c = [(sx * h, y0, -h), (sx * h, y0, h), (sx * h, y1, h), (sx * h, y1, -h)]
+        else:
+            c = [(-h, y0, sz * h), (h, y0, sz * h), (h, y1, sz * h), (-h, y1, sz * h)]
+        want = nrm if outward else tuple(-x for x in nrm)
+        # Orient the corners to the wanted normal.
+        e1 = [c[1][i] - c[0][i] for i in range(3)]
+        e2 = [c[2][i] - c[0][i] for i in range(3)]
+        n = (e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0])
+        if sum(n[i] * want[i] for i in range(3)) < 0:
+            c = c[::-1]
+        quads.append((c, want))
+    return quads
+
+
+def square(h, y, up):
+    c = [(-h, y, -h), (-h, y, h), (h, y, h), (h, y, -h)]  # counter-clockwise seen from +y
+    return (c, (0, 1, 0)) if up else (c[::-1], (0, -1, 0))
+
+
+def ring(outer, inner, y):
+    """The rim between two squares at height y, facing up, as four quads."""
+    o, i = outer, inner
+    return [
+        ([(-o, y, -o), (-i, y, -i), (i, y, -i), (o, y, -o)], (0, 1, 0)),
+        ([(o, y, -o), (i, y, -i), (i, y, i), (o, y, o)], (0, 1, 0)),
+        ([(o, y, o), (i, y, i), (-i, y, i), (-o, y, o)], (0, 1, 0)),
+        ([(-o, y, o), (-i, y, i), (-i, y, -i), (-o, y, -o)], (0, 1, 0)),
+    ]
+
+
+def cup(folder):
+    A, B, Y0, Y1, YB, W = (CUP[k] for k in ("A", "B", "Y0", "Y1", "YB", "W"))
+    outside = [square(A, Y0, up=False)] + box_side(A, Y0, Y1, True) + ring(A, B, Y1)
+    inside_air = box_side(B, W, Y1, False)
+    inside_water = box_side(B, YB, W, False) + [square(B, YB, up=True)]
+    closed = outside + box_side(B, YB, Y1, False) + [square(B, YB, up=True)]
+    write_obj(os.path.join(folder, "cup.obj"), closed, "a square glass cup, one closed surface")
+    write_obj(os.path.join(folder, "cup_outside.obj"), outside, "the cup's outside and rim")
+    write_obj(os.path.join(folder, "cup_inside_air.obj"), inside_air, "cavity walls above the water")
+    write_obj(os.path.join(folder, "cup_inside_water.obj"), inside_water,
+              "cavity walls below the water and the floor, normals into the water")
+    write_obj(os.path.join(folder, "water_top.obj"), [square(B, W, up=True)], "the water's surface")
+
+
 if __name__ == "__main__":
     os.makedirs(HERE, exist_ok=True)
     lens(os.path.join(HERE, "lens.obj"))
     gem(os.path.join(HERE, "gem.ply"))
+    cup(HERE)

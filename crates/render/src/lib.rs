@@ -29,6 +29,7 @@ pub mod integrator;
 #[cfg(feature = "io")]
 pub mod io;
 pub mod light;
+pub mod medium;
 pub mod render;
 pub mod sampling;
 pub mod scene;

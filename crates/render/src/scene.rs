@@ -10,6 +10,7 @@ use crate::core::{Ray, SurfaceHit};
 use crate::error::RenderError;
 use crate::integrator::Integrator;
 use crate::light::Light;
+use crate::medium::{NestedBsdf, NestedVolume, Volumes};
 use crate::render::RenderSettings;
 use crate::shape::Shape;
 use crate::texture::Texture;
@@ -25,6 +26,7 @@ pub struct Scene {
     shape_light: Vec<Option<u32>>,
     lights: Vec<Light>,
     environment: Vec<u32>,
+    nested: Option<Volumes>,
     /// The camera.
     pub camera: Camera,
     /// The integrator and its parameters.
@@ -48,6 +50,8 @@ pub struct SceneBuilder {
     groups: Vec<Vec<(Shape, u32)>>,
     /// Instances: group id and `to_world`.
     instances: Vec<(u32, glam::Affine3A)>,
+    /// Nested volumes by material id (snell's `priority` extension).
+    nested: Vec<(u32, NestedVolume)>,
     camera: Option<Camera>,
     integrator: Integrator,
     settings: RenderSettings,
@@ -65,6 +69,7 @@ impl SceneBuilder {
             lights: Vec::new(),
             groups: Vec::new(),
             instances: Vec::new(),
+            nested: Vec::new(),
             camera: None,
             integrator: Integrator::default(),
             settings: RenderSettings::default(),
@@ -76,6 +81,30 @@ impl SceneBuilder {
         validate_material(&m)?;
         self.materials.push(m);
         Ok(self.materials.len() as u32 - 1)
+    }
+
+    /// Adds the boundary of a nested volume (snell's `priority` extension, see [`crate::medium`]) as
+    /// a material, returning its id: shapes given this material are the volume. Every nested
+    /// volume of a scene must have the same `ext_ior` (the world's index).
+    pub fn nested_material(&mut self, bsdf: NestedBsdf, priority: u32) -> Result<u32, RenderError> {
+        if priority == 0 {
+            return Err(RenderError::invalid("priority", 0, "an integer ≥ 1"));
+        }
+        if let Some((_, first)) = self.nested.first()
+            && first.bsdf.ext_ior() != bsdf.ext_ior()
+        {
+            return Err(RenderError::invalid(
+                "ext_ior of a nested dielectric",
+                bsdf.ext_ior(),
+                format!(
+                    "the world's index, {} as the first nested dielectric says",
+                    first.bsdf.ext_ior()
+                ),
+            ));
+        }
+        let id = self.material(bsdf.to_bsdf())?;
+        self.nested.push((id, NestedVolume { priority, bsdf }));
+        Ok(id)
     }
 
     /// Adds a shape with a material id, returning the shape's id.
@@ -94,6 +123,13 @@ impl SceneBuilder {
     pub fn shape_group(&mut self, shapes: Vec<(Shape, u32)>) -> Result<u32, RenderError> {
         for (_, material) in &shapes {
             self.check_material(*material)?;
+            if self.nested.iter().any(|(m, _)| m == material) {
+                return Err(RenderError::invalid(
+                    "shape group",
+                    "a shape of a nested volume (priority)",
+                    "shapes of ordinary materials (nested volumes in shape groups are not supported yet)",
+                ));
+            }
         }
         self.groups.push(shapes);
         Ok(self.groups.len() as u32 - 1)
@@ -242,6 +278,30 @@ impl SceneBuilder {
                 )
             })
             .collect();
+        let mut warnings: Vec<String> = warnings;
+        for (i, shape) in self.shapes.iter().enumerate() {
+            let m = self.shape_material[i];
+            if self.nested.iter().any(|(n, _)| *n == m) && shape.open_edges() > 0 {
+                warnings.push(format!(
+                    "shape {i} is the surface of a nested volume (priority) but is not closed ({} \
+                     open edges): whether a camera starts inside it is decided by counting \
+                     crossings, and a ray can leave it without crossing its surface",
+                    shape.open_edges()
+                ));
+            }
+        }
+        let nested = (!self.nested.is_empty()).then(|| {
+            let mut by_material = vec![None; self.materials.len()];
+            let mut world_ior = 1.0;
+            for (m, v) in std::mem::take(&mut self.nested) {
+                world_ior = v.bsdf.ext_ior();
+                by_material[m as usize] = Some(v);
+            }
+            let shapes = (0..self.shapes.len() as u32)
+                .filter(|&s| by_material[self.shape_material[s as usize] as usize].is_some())
+                .collect();
+            Volumes::new(world_ior, by_material, shapes)
+        });
         // Each group is built once; its shapes take the ids after the direct shapes, in order.
         let mut groups = Vec::with_capacity(self.groups.len());
         for shapes in std::mem::take(&mut self.groups) {
@@ -265,6 +325,7 @@ impl SceneBuilder {
             shape_light: self.shape_light,
             lights: self.lights,
             environment,
+            nested,
             camera,
             integrator: self.integrator,
             settings: self.settings,
@@ -489,6 +550,18 @@ impl Scene {
     #[inline]
     pub fn bsdf(&self, hit: &SurfaceHit) -> &Bsdf {
         &self.materials[self.shape_material[hit.shape as usize] as usize]
+    }
+
+    /// The material id of the shape that was hit.
+    #[inline]
+    pub fn material_id(&self, hit: &SurfaceHit) -> u32 {
+        self.shape_material[hit.shape as usize]
+    }
+
+    /// The nested volumes (snell's `priority` extension), if the scene has any.
+    #[inline]
+    pub fn nested(&self) -> Option<&Volumes> {
+        self.nested.as_ref()
     }
 
     /// The area light of the shape that was hit, with its id, if it emits.

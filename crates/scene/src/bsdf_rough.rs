@@ -204,6 +204,7 @@ impl<'a> Builder<'a> {
             .with_sample_visible(p.bool("sample_visible", true)?);
         m.specular_reflectance = self.texture_param(p, "specular_reflectance", Color::ONE)?;
         m.specular_transmittance = self.texture_param(p, "specular_transmittance", Color::ONE)?;
+        self.read_priority(p)?;
         Ok(Bsdf::RoughDielectric(m))
     }
 

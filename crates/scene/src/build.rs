@@ -16,6 +16,7 @@ use snell_render::film::Filter;
 use snell_render::integrator::Integrator;
 use snell_render::io::{read_exr_rgb, read_image_rgb};
 use snell_render::light::{EnvMap, Light};
+use snell_render::medium::NestedBsdf;
 use snell_render::render::{MAX_SPP, RenderSettings};
 use snell_render::scene::{Scene, SceneBuilder};
 use snell_render::shape::Shape;
@@ -145,6 +146,11 @@ pub(crate) struct Builder<'a> {
     b: SceneBuilder,
     /// Bsdf id per element (by address), so a referenced bsdf is added once.
     material_cache: HashMap<usize, u32>,
+    /// The `priority` (snell's nested-dielectric extension) the last `dielectric` or
+    /// `roughdielectric` read, with where it was written; taken by [`Builder::material`].
+    pending_priority: Option<(u32, Location)>,
+    /// The first nested dielectric's `ext_ior` and where it was declared (all must agree).
+    world_ior: Option<(f32, Location)>,
     default_material: Option<u32>,
     black_material: Option<u32>,
     image_cache: HashMap<(PathBuf, bool), Arc<Image>>,
@@ -245,6 +251,8 @@ impl<'a> Builder<'a> {
             warnings: Vec::new(),
             b: SceneBuilder::new(name),
             material_cache: HashMap::new(),
+            pending_priority: None,
+            world_ior: None,
             default_material: None,
             black_material: None,
             image_cache: HashMap::new(),
@@ -763,10 +771,82 @@ impl<'a> Builder<'a> {
         if let Some(&m) = self.material_cache.get(&key) {
             return Ok(m);
         }
+        self.pending_priority = None;
         let m = self.bsdf(e)?;
-        let id = self.b.material(m).map_err(render_err(&e.loc))?;
+        let id = match self.pending_priority.take() {
+            None => self.b.material(m).map_err(render_err(&e.loc))?,
+            Some((priority, loc)) => self.nested_material(m, priority, &loc, e)?,
+        };
         self.material_cache.insert(key, id);
         Ok(id)
+    }
+
+    /// snell's `priority` extension on `dielectric` and `roughdielectric` (an integer ≥ 1).
+    pub(super) fn read_priority(&mut self, p: &Params<'a>) -> Result<(), SceneError> {
+        if let Some(v) = p.int_opt("priority")? {
+            if !(1..=i64::from(u16::MAX)).contains(&v) {
+                return Err(bad(
+                    &p.loc_of("priority"),
+                    "integer 'priority'",
+                    v.to_string(),
+                    "a whole number ≥ 1 (the nested volume's priority; higher owns overlaps)",
+                ));
+            }
+            self.pending_priority = Some((v as u32, p.loc_of("priority")));
+        }
+        Ok(())
+    }
+
+    /// A `dielectric` or `roughdielectric` with a `priority`: the boundary of a nested volume.
+    fn nested_material(
+        &mut self,
+        m: Bsdf,
+        priority: u32,
+        loc: &Location,
+        e: &'a Elem,
+    ) -> Result<u32, SceneError> {
+        let nested = match m {
+            Bsdf::Dielectric(d) => NestedBsdf::Smooth(d),
+            Bsdf::RoughDielectric(r) => NestedBsdf::Rough(r),
+            Bsdf::Diffuse(_)
+            | Bsdf::Conductor(_)
+            | Bsdf::ThinDielectric(_)
+            | Bsdf::TwoSided(_)
+            | Bsdf::RoughConductor(_)
+            | Bsdf::Plastic(_)
+            | Bsdf::RoughPlastic(_)
+            | Bsdf::Principled(_)
+            | Bsdf::Null
+            | Bsdf::Mask(_)
+            | Bsdf::Blend(_)
+            | Bsdf::NormalMap(_) => {
+                return Err(SceneError::Structure {
+                    location: loc.clone(),
+                    message: "'priority' (nested dielectrics) belongs on a dielectric or \
+                              roughdielectric that shapes use directly, not on one nested in \
+                              another bsdf"
+                        .into(),
+                });
+            }
+        };
+        match &self.world_ior {
+            Some((w, first)) if *w != nested.ext_ior() => {
+                return Err(SceneError::Structure {
+                    location: e.loc.clone(),
+                    message: format!(
+                        "nested dielectrics disagree on the world's index: ext_ior {} here, {} at \
+                         {first}; every dielectric with a priority must have the same ext_ior",
+                        nested.ext_ior(),
+                        w
+                    ),
+                });
+            }
+            Some(_) => {}
+            None => self.world_ior = Some((nested.ext_ior(), e.loc.clone())),
+        }
+        self.b
+            .nested_material(nested, priority)
+            .map_err(render_err(loc))
     }
 
     fn bsdf(&mut self, e: &'a Elem) -> Result<Bsdf, SceneError> {
@@ -794,6 +874,7 @@ impl<'a> Builder<'a> {
                         Color::ONE,
                     )?,
                 };
+                self.read_priority(&p)?;
                 Bsdf::Dielectric(d)
             }
             BsdfPlugin::ThinDielectric => {

@@ -336,6 +336,7 @@ pub static PLUGINS: &[Plugin] = &[
             r("specular_reflectance"),
             r("specular_transmittance"),
             ext("fresnel"),
+            ext("priority"),
         ],
     ),
     partly(
@@ -370,6 +371,7 @@ pub static PLUGINS: &[Plugin] = &[
             r("specular_reflectance"),
             r("specular_transmittance"),
             ext("fresnel"),
+            ext("priority"),
         ],
     ),
     partly(

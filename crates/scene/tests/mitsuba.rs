@@ -11,6 +11,10 @@
 //!   high-sample reference: at 4× the samples snell's RMSE must fall to at most 0.625× (noise alone
 //!   gives about 0.52×, less for a stratified sampler; a bias b would hold it near b).
 //!
+//! `glass_of_water_nested` (snell's `priority` extension: a glass cup and a water volume overlapping
+//! its walls and floor, Mitsuba rejects it) is compared with Mitsuba's render of
+//! `glass_of_water_cup`, the same cup written as four explicit surfaces.
+//!
 //! `underwater` has the camera inside a medium (water, n = 1.333): it checks the (η1/η2)² radiance
 //! scaling across the surface, in Mitsuba's convention.
 
@@ -34,6 +38,8 @@ const SCENES: &[&str] = &[
     "cylinders",
     "principled",
 ];
+/// Scenes snell renders compared with Mitsuba's render of another file: (snell's, Mitsuba's).
+const PAIRS: &[(&str, &str)] = &[("glass_of_water_nested", "glass_of_water_cup")];
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -88,10 +94,10 @@ impl std::fmt::Display for Figures {
     }
 }
 
-fn compare(scene: &'static str) -> Figures {
+fn compare(scene: &'static str, mitsuba: &str) -> Figures {
     let refs = root().join("tests/references");
-    let reference = read(&refs.join(format!("{scene}_ref.exr")));
-    let independent = read(&refs.join(format!("{scene}_spp{SPP}_seed1.exr")));
+    let reference = read(&refs.join(format!("{mitsuba}_ref.exr")));
+    let independent = read(&refs.join(format!("{mitsuba}_spp{SPP}_seed1.exr")));
     let defines = [
         ("res".to_string(), RES.to_string()),
         ("spp".to_string(), SPP.to_string()),
@@ -133,18 +139,19 @@ fn example_scenes_agree_with_mitsuba3() {
         // A misspelt filter must not turn the test into one that checks nothing.
         for name in o.split(',') {
             assert!(
-                SCENES.contains(&name),
+                SCENES.contains(&name) || PAIRS.iter().any(|p| p.0 == name),
                 "SNELL_MITSUBA_ONLY names '{name}', which is not a scene of this test: {SCENES:?}"
             );
         }
     }
-    for scene in SCENES {
+    let pairs = SCENES.iter().map(|s| (*s, *s)).chain(PAIRS.iter().copied());
+    for (scene, mitsuba) in pairs {
         if let Some(o) = &only
-            && !o.split(',').any(|s| s == *scene)
+            && !o.split(',').any(|s| s == scene)
         {
             continue;
         }
-        let f = compare(scene);
+        let f = compare(scene, mitsuba);
         eprintln!("{f}");
         if f.mean_error() > 0.01 || f.ratio() > 1.25 || f.falloff() > 0.625 {
             failures.push(f.to_string());

@@ -239,6 +239,50 @@ impl Geometry {
         })
     }
 
+    /// Every hit with `t0 < t < t1` on the direct shapes `shapes` (indices into [`Geometry::shapes`]),
+    /// in no particular order, found by testing each of their primitives: the coincident surfaces of
+    /// touching nested volumes, which one closest-hit query cannot list (the nearest hides the
+    /// others at the same distance). Linear in the primitives of the shapes whose box the segment
+    /// touches, so meant for short segments and few shapes.
+    pub fn hits_on_shapes(
+        &self,
+        ray: &Ray,
+        t0: f32,
+        t1: f32,
+        shapes: &[u32],
+        out: &mut Vec<SurfaceHit>,
+    ) {
+        let seg = Aabb::from_corners(ray.at(t0.max(0.0)), ray.at(t1));
+        let start = Ray::new(ray.at(t0.max(0.0)), ray.d);
+        let span = t1 - t0.max(0.0);
+        let tr = TriangleRay::new(&start);
+        for &s in shapes {
+            let Some(shape) = self.shapes.get(s as usize) else {
+                continue;
+            };
+            let b = shape.bounds();
+            if !(b.min.cmple(seg.max).all() && seg.min.cmple(b.max).all()) {
+                continue;
+            }
+            let first = self.prim_start[s as usize];
+            let n = (self.prim_start[s as usize + 1] - first) as usize;
+            for l in 0..n {
+                let shift = |mut h: SurfaceHit| {
+                    h.t += t0.max(0.0);
+                    h
+                };
+                let hit = match shape.triangle(l) {
+                    Some(v) => intersect_triangle(&tr, &v, span)
+                        .and_then(|(t, b)| shape.hit_triangle(l, &v, t, b, s, first + l as u32)),
+                    None => shape.hit_analytic(&start, span, s, first + l as u32),
+                };
+                if let Some(h) = hit.map(shift) {
+                    out.push(h);
+                }
+            }
+        }
+    }
+
     /// Every primitive straight from the shapes, in id order.
     fn shape_prims(&self) -> impl Iterator<Item = ShapePrim> + '_ {
         self.shapes.iter().enumerate().flat_map(move |(s, shape)| {

@@ -227,6 +227,13 @@ impl Integrator {
         settings: &RenderSettings,
     ) -> Option<Result<(Film, RenderStats), RenderError>> {
         match *self {
+            Integrator::PTracer { .. } if scene.nested().is_some() => {
+                Some(Err(RenderError::invalid(
+                    "integrator",
+                    "ptracer in a scene with nested dielectrics (priority)",
+                    "path or whitted (the particle tracer does not carry a medium stack yet: not supported yet)",
+                )))
+            }
             Integrator::PTracer {
                 max_depth,
                 rr_depth,

@@ -6,6 +6,7 @@ use crate::Color;
 use crate::bsdf::{BsdfContext, BsdfFlags, LocalHit};
 use crate::core::{Ray, spawn_ray, spawn_ray_to};
 use crate::light::Light;
+use crate::medium::{AtSurface, MAX_CROSSINGS, PathMedia};
 use crate::sampling::{Sampler, power_heuristic};
 use crate::scene::Scene;
 use glam::Vec3;
@@ -48,6 +49,10 @@ pub(super) fn radiance(
         bsdf_pdf: None,
     };
     let mut depth: u32 = 0;
+    // Nested volumes (snell's `priority`): the stack of volumes around the path's point.
+    let nested = scene.nested();
+    let mut media = nested.map_or_else(PathMedia::default, |v| PathMedia::start(v, scene, &ray));
+    let mut crossings = 0u32;
 
     loop {
         *rays += 1;
@@ -70,6 +75,36 @@ pub(super) fn radiance(
             break;
         };
 
+        // The surface of a nested volume: no interface at all (go straight on, no depth counted),
+        // or an interface between the indices the medium stack gives.
+        let mut interface = None;
+        let mut from = hit;
+        if let Some(vols) = nested
+            && vols.volume(scene.material_id(&hit)).is_some()
+        {
+            match media.at_surface(vols, scene, &ray, &hit) {
+                AtSurface::Continue(at) => {
+                    crossings += 1;
+                    if crossings > MAX_CROSSINGS {
+                        break;
+                    }
+                    t_max -= at.t;
+                    ray = spawn_ray(&at, ray.d);
+                    continue;
+                }
+                AtSurface::Interface {
+                    bsdf,
+                    after,
+                    from: at,
+                    ..
+                } => {
+                    interface = Some((bsdf, after));
+                    from = at;
+                }
+            }
+        }
+        crossings = 0;
+
         // Emission from an area light hit on its front side.
         if show_emitters
             && let Some((_, light @ Light::Area { radiance, .. })) = scene.area_light(&hit)
@@ -90,7 +125,10 @@ pub(super) fn radiance(
             break;
         }
 
-        let bsdf = scene.bsdf(&hit);
+        let bsdf = match &interface {
+            Some((b, _)) => b.as_ref(),
+            None => scene.bsdf(&hit),
+        };
         let local = LocalHit::new(&hit, ray.d);
         let ctx = BsdfContext::default();
 
@@ -132,11 +170,16 @@ pub(super) fn radiance(
         }
         throughput *= bs.weight;
         eta *= bs.eta;
+        if let Some((_, after)) = interface
+            && bs.lobe.intersects(BsdfFlags::TRANSMISSION)
+        {
+            media.transmit(after);
+        }
         prev = Previous {
             p: hit.p,
             bsdf_pdf: (!bs.is_delta()).then_some(bs.pdf),
         };
-        ray = spawn_ray(&hit, hit.shading.to_world(bs.wi));
+        ray = spawn_ray(&from, hit.shading.to_world(bs.wi));
         t_max = f32::INFINITY;
         depth += 1;
 

@@ -6,9 +6,10 @@
 //! lobe, so the branch weight is R or T exactly. Glossy lobes are evaluated for direct light only.
 
 use crate::Color;
-use crate::bsdf::{BsdfContext, BsdfFlags, LocalHit};
+use crate::bsdf::{Bsdf, BsdfContext, BsdfFlags, LocalHit};
 use crate::core::{Ray, SurfaceHit, spawn_ray, spawn_ray_to};
 use crate::light::Light;
+use crate::medium::{AtSurface, MAX_CROSSINGS, PathMedia};
 use crate::sampling::Sampler;
 use crate::scene::Scene;
 use glam::{Vec2, Vec3};
@@ -21,7 +22,10 @@ pub(super) fn radiance(
     sampler: &mut Sampler,
     rays: &mut u64,
 ) -> Color {
-    trace(scene, ray, t_max, 0, max_depth, 1.0, sampler, rays)
+    let media = scene
+        .nested()
+        .map_or_else(PathMedia::default, |v| PathMedia::start(v, scene, ray));
+    trace(scene, ray, t_max, 0, max_depth, 1.0, media, sampler, rays)
 }
 
 /// A branch whose weight (the product of the R and T factors down the tree, largest channel) falls
@@ -39,23 +43,53 @@ fn trace(
     depth: u32,
     max_depth: u32,
     weight: f32,
+    mut media: PathMedia,
     sampler: &mut Sampler,
     rays: &mut u64,
 ) -> Color {
-    *rays += 1;
-    let Some(hit) = scene.intersect(ray, t_max) else {
-        return scene
-            .environment()
-            .map(|l| l.environment_radiance(ray.d))
-            .sum();
+    let mut ray = *ray;
+    let mut t_max = t_max;
+    let mut crossings = 0u32;
+    // Surfaces of nested volumes that are no interface are passed straight through (no depth
+    // counted); at an interface the BSDF takes the indices of the medium stack.
+    let (hit, interface, from) = loop {
+        *rays += 1;
+        let Some(hit) = scene.intersect(&ray, t_max) else {
+            return scene
+                .environment()
+                .map(|l| l.environment_radiance(ray.d))
+                .sum();
+        };
+        let Some(vols) = scene
+            .nested()
+            .filter(|v| v.volume(scene.material_id(&hit)).is_some())
+        else {
+            break (hit, None, hit);
+        };
+        match media.at_surface(vols, scene, &ray, &hit) {
+            AtSurface::Continue(at) => {
+                crossings += 1;
+                if crossings > MAX_CROSSINGS {
+                    return Color::ZERO;
+                }
+                t_max -= at.t;
+                ray = spawn_ray(&at, ray.d);
+            }
+            AtSurface::Interface {
+                bsdf, after, from, ..
+            } => break (hit, Some((bsdf, after)), from),
+        }
     };
     let d = ray.d;
     let mut l = emitted(scene, &hit, d);
-    let bsdf = scene.bsdf(&hit);
+    let bsdf = match &interface {
+        Some((b, _)) => b.as_ref(),
+        None => scene.bsdf(&hit),
+    };
     let local = LocalHit::new(&hit, d);
     let flags = bsdf.flags();
     if flags.intersects(BsdfFlags::SMOOTH) {
-        l += direct(scene, &hit, &local, sampler, rays);
+        l += direct(scene, &hit, bsdf, &local, sampler, rays);
     }
     if depth + 1 < max_depth {
         for lobe in [
@@ -74,7 +108,13 @@ fn trace(
             };
             let branch = weight * s.weight.max_element();
             if s.weight.max_element() > 0.0 && branch >= MIN_WEIGHT {
-                let next = spawn_ray(&hit, hit.shading.to_world(s.wi));
+                let next = spawn_ray(&from, hit.shading.to_world(s.wi));
+                let mut next_media = media.clone();
+                if let Some((_, after)) = &interface
+                    && lobe == BsdfFlags::DELTA_TRANSMISSION
+                {
+                    next_media.transmit(*after);
+                }
                 l += s.weight
                     * trace(
                         scene,
@@ -83,6 +123,7 @@ fn trace(
                         depth + 1,
                         max_depth,
                         branch,
+                        next_media,
                         sampler,
                         rays,
                     );
@@ -105,11 +146,11 @@ fn emitted(scene: &Scene, hit: &SurfaceHit, d: Vec3) -> Color {
 fn direct(
     scene: &Scene,
     hit: &SurfaceHit,
+    bsdf: &Bsdf,
     local: &LocalHit,
     sampler: &mut Sampler,
     rays: &mut u64,
 ) -> Color {
-    let bsdf = scene.bsdf(hit);
     let ctx = BsdfContext::only(BsdfFlags::SMOOTH);
     let mut sum = Color::ZERO;
     for light in scene.lights() {

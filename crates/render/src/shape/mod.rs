@@ -265,6 +265,33 @@ impl Shape {
         }
     }
 
+    /// How many edges of the surface do not border exactly two of its triangles (vertices welded by
+    /// position): 0 for a closed surface (a sphere, a cuboid, a watertight mesh). An open analytic
+    /// shape (rectangle, disk, Mitsuba's capless cylinder) counts 1.
+    pub fn open_edges(&self) -> usize {
+        match &self.kind {
+            Kind::Analytic(a) => match a.kind {
+                analytic::AnalyticKind::Sphere | analytic::AnalyticKind::Cuboid => 0,
+                analytic::AnalyticKind::Rectangle
+                | analytic::AnalyticKind::Disk
+                | analytic::AnalyticKind::Cylinder => 1,
+            },
+            Kind::Mesh(m) => {
+                let key = |v: u32| m.positions[v as usize].to_array().map(f32::to_bits);
+                let mut edges: std::collections::HashMap<([u32; 3], [u32; 3]), u32> =
+                    std::collections::HashMap::new();
+                for t in &m.indices {
+                    for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                        let (ka, kb) = (key(a), key(b));
+                        let e = if ka <= kb { (ka, kb) } else { (kb, ka) };
+                        *edges.entry(e).or_insert(0) += 1;
+                    }
+                }
+                edges.values().filter(|&&n| n != 2).count()
+            }
+        }
+    }
+
     /// World-space vertices of triangle `i` of a mesh (`None` for analytic shapes or out of range).
     pub fn triangle(&self, i: usize) -> Option<[Vec3; 3]> {
         match &self.kind {

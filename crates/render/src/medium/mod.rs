@@ -1,0 +1,473 @@
+//! Nested dielectrics by priority (Schmidt and Budge 2002, "Simple Nested Dielectrics in Ray Traced
+//! Images"), snell's extension of Mitsuba's per-surface convention.
+//!
+//! A nested volume is a closed shape (or several sharing one BSDF) whose `dielectric` or
+//! `roughdielectric` has a `priority` ≥ 1; its index is the BSDF's `int_ior`, and the index outside
+//! every volume (the world) is their common `ext_ior`. Where volumes overlap the one of highest
+//! priority owns the space (on equal priorities, the one whose BSDF was added to the scene first).
+//! A path carries a [`MediumStack`], the volumes its current point lies inside. At a hit on a
+//! volume's surface the stack after crossing is the stack before with the volume entered or left;
+//! if the owner is the same on both sides the surface is no interface at all (the ray passes
+//! straight on, with no Fresnel, no bounce and no depth counted); otherwise it is an interface from
+//! η1, the owner's index before (the paper's "very important concept": the index of the medium the
+//! ray is in), to η2, the owner's index after, and the BSDF is evaluated with exactly those.
+//!
+//! Surfaces of nested volumes closer than [`coincident_window`] along a ray (touching volumes: a
+//! water surface modelled on a glass wall) are crossed together, as one interface.
+
+use crate::bsdf::{Bsdf, Dielectric, RoughDielectric};
+use crate::core::{Ray, SurfaceHit, spawn_ray};
+use crate::scene::Scene;
+use glam::Vec3;
+use std::cell::Cell;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// At most this many distinct volumes can hold one point; entering more ignores the extra ones.
+pub const MAX_NESTED: usize = 8;
+
+/// At most this many surfaces of nested volumes are passed through (or probed from the camera)
+/// along one path segment, a guard against degenerate geometry.
+pub const MAX_CROSSINGS: u32 = 256;
+
+/// The BSDF of a nested volume's boundary.
+#[derive(Clone, Debug)]
+pub enum NestedBsdf {
+    /// A smooth boundary (`dielectric`).
+    Smooth(Dielectric),
+    /// A rough boundary (`roughdielectric`).
+    Rough(RoughDielectric),
+}
+
+impl NestedBsdf {
+    /// The volume's own index (`int_ior`).
+    pub fn ior(&self) -> f32 {
+        match self {
+            NestedBsdf::Smooth(d) => d.int_ior,
+            NestedBsdf::Rough(r) => r.int_ior,
+        }
+    }
+
+    /// The index outside every volume (`ext_ior`).
+    pub fn ext_ior(&self) -> f32 {
+        match self {
+            NestedBsdf::Smooth(d) => d.ext_ior,
+            NestedBsdf::Rough(r) => r.ext_ior,
+        }
+    }
+
+    /// The BSDF as declared (what a surface of the volume is outside any other volume).
+    pub fn to_bsdf(&self) -> Bsdf {
+        match self {
+            NestedBsdf::Smooth(d) => Bsdf::Dielectric(d.clone()),
+            NestedBsdf::Rough(r) => Bsdf::RoughDielectric(r.clone()),
+        }
+    }
+
+    /// The boundary from η1 (the side the ray arrives on) to η2. The BSDFs decide η1 by the
+    /// geometric normal: arriving against it (`entering`) η1 is `ext_ior`, else `int_ior`.
+    pub fn interface(&self, entering: bool, eta1: f32, eta2: f32) -> Bsdf {
+        let (ext_ior, int_ior) = if entering { (eta1, eta2) } else { (eta2, eta1) };
+        match self {
+            NestedBsdf::Smooth(d) => Bsdf::Dielectric(Dielectric {
+                int_ior,
+                ext_ior,
+                ..d.clone()
+            }),
+            NestedBsdf::Rough(r) => Bsdf::RoughDielectric(RoughDielectric {
+                int_ior,
+                ext_ior,
+                ..r.clone()
+            }),
+        }
+    }
+}
+
+/// A nested volume: its priority and its boundary's BSDF.
+#[derive(Clone, Debug)]
+pub struct NestedVolume {
+    /// Higher owns overlaps; ≥ 1.
+    pub priority: u32,
+    /// The boundary (its `int_ior` is the volume's index).
+    pub bsdf: NestedBsdf,
+}
+
+/// The volumes a point lies inside, each with how many of its shapes hold the point (the shapes of
+/// one volume may overlap each other). Small and `Copy`: a path carries it by value.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MediumStack {
+    ids: [u32; MAX_NESTED],
+    counts: [u16; MAX_NESTED],
+    len: u8,
+}
+
+impl MediumStack {
+    /// The volumes (material ids) the point is inside, in the order they were entered.
+    pub fn volumes(&self) -> &[u32] {
+        &self.ids[..self.len as usize]
+    }
+
+    /// Whether the point lies in no volume (the world medium).
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The stack after entering one shape of volume `v`.
+    pub fn enter(mut self, v: u32) -> Self {
+        let n = self.len as usize;
+        if let Some(i) = self.ids[..n].iter().position(|&x| x == v) {
+            self.counts[i] = self.counts[i].saturating_add(1);
+        } else if n < MAX_NESTED {
+            self.ids[n] = v;
+            self.counts[n] = 1;
+            self.len += 1;
+        }
+        self
+    }
+
+    /// The stack after leaving one shape of volume `v` (unchanged if the point was not inside it:
+    /// an open shape, or leaving what was never entered).
+    pub fn exit(mut self, v: u32) -> Self {
+        let n = self.len as usize;
+        if let Some(i) = self.ids[..n].iter().position(|&x| x == v) {
+            self.counts[i] -= 1;
+            if self.counts[i] == 0 {
+                self.ids.copy_within(i + 1..n, i);
+                self.counts.copy_within(i + 1..n, i);
+                self.len -= 1;
+            }
+        }
+        self
+    }
+}
+
+/// What a ray meets at the surface of a nested volume.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Crossing {
+    /// No interface: the owner is the same on both sides (or both indices are equal).
+    Pass,
+    /// An interface from `eta1` (the ray's side) to `eta2`.
+    Interface {
+        /// Index of the medium the ray is in.
+        eta1: f32,
+        /// Index of the medium it enters.
+        eta2: f32,
+    },
+}
+
+/// The nested volumes of a scene, by material id.
+#[derive(Clone, Debug)]
+pub struct Volumes {
+    /// Unique per constructed set (keys the per-thread cache of camera-origin stacks).
+    id: u64,
+    world_ior: f32,
+    by_material: Vec<Option<NestedVolume>>,
+    /// The direct shapes whose material is a nested volume.
+    shapes: Vec<u32>,
+}
+
+impl Volumes {
+    /// Volumes of `by_material` (indexed by material id) in a world of index `world_ior`, whose
+    /// surfaces are the direct shapes `shapes`.
+    pub fn new(world_ior: f32, by_material: Vec<Option<NestedVolume>>, shapes: Vec<u32>) -> Self {
+        static NEXT: AtomicU64 = AtomicU64::new(0);
+        Volumes {
+            id: NEXT.fetch_add(1, Ordering::Relaxed),
+            world_ior,
+            by_material,
+            shapes,
+        }
+    }
+
+    /// The index outside every volume.
+    pub fn world_ior(&self) -> f32 {
+        self.world_ior
+    }
+
+    /// The volume whose BSDF is material `m`, if it is one.
+    #[inline]
+    pub fn volume(&self, m: u32) -> Option<&NestedVolume> {
+        self.by_material.get(m as usize).and_then(Option::as_ref)
+    }
+
+    /// The volume owning the points `stack` describes: the highest priority, and on equal
+    /// priorities the lowest material id; `None` for the world.
+    pub fn owner(&self, stack: &MediumStack) -> Option<u32> {
+        let mut best: Option<(u32, u32)> = None;
+        for &v in stack.volumes() {
+            let p = self.volume(v).map_or(0, |x| x.priority);
+            let better = match best {
+                None => true,
+                Some((bp, bv)) => p > bp || (p == bp && v < bv),
+            };
+            if better {
+                best = Some((p, v));
+            }
+        }
+        best.map(|b| b.1)
+    }
+
+    /// The index of the medium the owner `owner` fills.
+    pub fn ior(&self, owner: Option<u32>) -> f32 {
+        owner
+            .and_then(|v| self.volume(v))
+            .map_or(self.world_ior, |x| x.bsdf.ior())
+    }
+
+    /// The crossing from `before` to `after` (the stacks on the ray's side and beyond).
+    pub fn crossing(&self, before: &MediumStack, after: &MediumStack) -> Crossing {
+        let (o1, o2) = (self.owner(before), self.owner(after));
+        let (eta1, eta2) = (self.ior(o1), self.ior(o2));
+        if o1 == o2 || eta1 == eta2 {
+            Crossing::Pass
+        } else {
+            Crossing::Interface { eta1, eta2 }
+        }
+    }
+
+    /// The surfaces of nested volumes that `ray` crosses at its hit `hit` (on a nested volume): the
+    /// hit itself and every other one within [`coincident_window`] of it, each as (material,
+    /// entering, (shape, primitive)), and the farthest of them (where the ray goes on from).
+    pub fn crossed_at(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        hit: &SurfaceHit,
+    ) -> (Vec<Crossed>, SurfaceHit) {
+        let mut crossed = vec![Crossed {
+            volume: scene.material_id(hit),
+            entering: ray.d.dot(hit.ng) < 0.0,
+            id: (hit.shape, hit.prim),
+        }];
+        let mut last = *hit;
+        let w = coincident_window(hit);
+        // Only the other volumes' shapes whose boxes hold the hit can have a surface there.
+        let shapes = scene.geometry().shapes();
+        let mut candidates = [0u32; 8];
+        let mut n = 0;
+        let mut near = Vec::new();
+        for &s in &self.shapes {
+            let b = shapes[s as usize].bounds();
+            if s != hit.shape && (b.min - w).cmple(hit.p).all() && hit.p.cmple(b.max + w).all() {
+                candidates[n] = s;
+                n += 1;
+                if n == candidates.len() {
+                    scene.geometry().hits_on_shapes(
+                        ray,
+                        hit.t - w,
+                        hit.t + w,
+                        &candidates,
+                        &mut near,
+                    );
+                    n = 0;
+                }
+            }
+        }
+        scene
+            .geometry()
+            .hits_on_shapes(ray, hit.t - w, hit.t + w, &candidates[..n], &mut near);
+        for h in near {
+            if (h.shape, h.prim) == (hit.shape, hit.prim) {
+                continue;
+            }
+            let volume = scene.material_id(&h);
+            if self.volume(volume).is_none() {
+                continue;
+            }
+            crossed.push(Crossed {
+                volume,
+                entering: ray.d.dot(h.ng) < 0.0,
+                id: (h.shape, h.prim),
+            });
+            if h.t > last.t {
+                last = h;
+            }
+        }
+        (crossed, last)
+    }
+
+    /// The stack at `origin` (of a camera ray): the volumes around it, found by following a ray
+    /// from it in the fixed direction [`PROBE`] out of the scene and counting, per volume, the
+    /// surfaces it leaves minus those it enters (a closed shape holding the origin is left once more
+    /// than it is entered). It depends on the origin alone, so equal origins (a pinhole camera's)
+    /// give equal stacks, whatever the order pixels are rendered in.
+    pub fn start(&self, scene: &Scene, origin: Vec3) -> MediumStack {
+        let ray = Ray::new(origin, PROBE);
+        let mut net: Vec<(u32, i32)> = Vec::new();
+        let mut r = ray;
+        let mut skip: Vec<(u32, u32)> = Vec::new();
+        for _ in 0..MAX_CROSSINGS {
+            let Some(hit) = scene.intersect(&r, f32::INFINITY) else {
+                break;
+            };
+            let nested = self.volume(scene.material_id(&hit)).is_some();
+            let again = skip.contains(&(hit.shape, hit.prim)) && hit.t < coincident_window(&hit);
+            if !nested || again {
+                r = spawn_ray(&hit, r.d);
+                continue;
+            }
+            let (crossed, last) = self.crossed_at(scene, &r, &hit);
+            skip.clear();
+            for c in crossed {
+                let d = if c.entering { -1 } else { 1 };
+                match net.iter_mut().find(|e| e.0 == c.volume) {
+                    Some(e) => e.1 += d,
+                    None => net.push((c.volume, d)),
+                }
+                skip.push(c.id);
+            }
+            r = spawn_ray(&last, r.d);
+        }
+        let mut stack = MediumStack::default();
+        // In material order, so the stack does not depend on the order surfaces were met.
+        net.sort_unstable();
+        for (v, n) in net {
+            for _ in 0..n.max(0) {
+                stack = stack.enter(v);
+            }
+        }
+        stack
+    }
+}
+
+/// One surface of a nested volume crossed at a hit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Crossed {
+    /// The volume (its material id).
+    pub volume: u32,
+    /// Whether the ray enters it (arrives against the geometric normal).
+    pub entering: bool,
+    /// The surface: (shape, primitive).
+    pub id: (u32, u32),
+}
+
+/// The direction [`Volumes::start`] probes in: fixed (so the stack depends on the origin alone) and
+/// along no axis or diagonal, so it does not run along the faces and edges of axis-aligned models.
+pub const PROBE: Vec3 = Vec3::new(0.267_261_24, 0.534_522_5, 0.801_783_7);
+
+thread_local! {
+    /// The last origin whose stack this thread computed: (volume set id, origin bits, stack).
+    static LAST_START: Cell<Option<(u64, [u32; 3], MediumStack)>> = const { Cell::new(None) };
+}
+
+/// How far apart (along a ray, in scene units) two surfaces of nested volumes may be and still be
+/// crossed as one interface: 10⁻⁴ of the hit's largest coordinate (at least 10⁻⁴), far above the
+/// rounding error of coincident surfaces and far below any gap or overlap a model means.
+#[inline]
+pub fn coincident_window(hit: &SurfaceHit) -> f32 {
+    1e-4 * hit.p.abs().max_element().max(1.0)
+}
+
+/// The state a path keeps for nested volumes: the stack, and the surfaces just crossed (which the
+/// continuation ray, leaving from the farthest of coincident surfaces, may hit again at once).
+#[derive(Clone, Debug, Default)]
+pub struct PathMedia {
+    /// The volumes around the path's current point.
+    pub stack: MediumStack,
+    just_crossed: Vec<(u32, u32)>,
+}
+
+/// What a path does at a hit on a nested volume's surface.
+pub enum AtSurface {
+    /// Go straight on from this hit (a surface just crossed, or no interface).
+    Continue(SurfaceHit),
+    /// An interface: evaluate `bsdf`; on transmission the stack becomes `after`.
+    Interface {
+        /// (η1, η2): the index of the medium the ray is in and of the one beyond.
+        eta: (f32, f32),
+        /// The boundary with the path's η1 and η2.
+        bsdf: Box<Bsdf>,
+        /// The stack beyond the surface.
+        after: MediumStack,
+        /// The hit to spawn the next ray from (the farthest of coincident surfaces).
+        from: SurfaceHit,
+    },
+}
+
+impl PathMedia {
+    /// Starts a path at the origin of `ray` (computed once per origin and thread: a pinhole
+    /// camera's rays share theirs).
+    pub fn start(volumes: &Volumes, scene: &Scene, ray: &Ray) -> Self {
+        let key = ray.o.to_array().map(f32::to_bits);
+        let stack = match LAST_START.get() {
+            Some((id, o, stack)) if id == volumes.id && o == key => stack,
+            Some(_) | None => {
+                let stack = volumes.start(scene, ray.o);
+                LAST_START.set(Some((volumes.id, key, stack)));
+                stack
+            }
+        };
+        PathMedia {
+            stack,
+            just_crossed: Vec::new(),
+        }
+    }
+
+    /// Resolves the hit `hit` of `ray` on the surface of a nested volume.
+    pub fn at_surface(
+        &mut self,
+        volumes: &Volumes,
+        scene: &Scene,
+        ray: &Ray,
+        hit: &SurfaceHit,
+    ) -> AtSurface {
+        if self.just_crossed.contains(&(hit.shape, hit.prim)) && hit.t < coincident_window(hit) {
+            return AtSurface::Continue(*hit);
+        }
+        let (crossed, last) = volumes.crossed_at(scene, ray, hit);
+        let mut after = self.stack;
+        self.just_crossed.clear();
+        for c in &crossed {
+            after = if c.entering {
+                after.enter(c.volume)
+            } else {
+                after.exit(c.volume)
+            };
+            self.just_crossed.push(c.id);
+        }
+        match volumes.crossing(&self.stack, &after) {
+            Crossing::Pass => {
+                self.stack = after;
+                AtSurface::Continue(last)
+            }
+            Crossing::Interface { eta1, eta2 } => {
+                let entering = ray.d.dot(hit.ng) < 0.0;
+                let bsdf = Box::new(match volumes.volume(scene.material_id(hit)) {
+                    Some(v) => v.bsdf.interface(entering, eta1, eta2),
+                    None => scene.bsdf(hit).clone(),
+                });
+                AtSurface::Interface {
+                    eta: (eta1, eta2),
+                    bsdf,
+                    after,
+                    from: last,
+                }
+            }
+        }
+    }
+
+    /// Commits a crossing into the volume beyond (after a transmission).
+    pub fn transmit(&mut self, after: MediumStack) {
+        self.stack = after;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stack_counts_and_order() {
+        let s = MediumStack::default().enter(3).enter(1).enter(3);
+        assert_eq!(s.volumes(), &[3, 1]);
+        let s = s.exit(3);
+        assert_eq!(s.volumes(), &[3, 1]);
+        let s = s.exit(3);
+        assert_eq!(s.volumes(), &[1]);
+        assert_eq!(
+            s.exit(7),
+            s,
+            "leaving what was never entered changes nothing"
+        );
+        assert!(s.exit(1).is_empty());
+    }
+}
