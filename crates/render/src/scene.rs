@@ -10,7 +10,7 @@ use crate::core::{Ray, SurfaceHit};
 use crate::error::RenderError;
 use crate::integrator::Integrator;
 use crate::light::Light;
-use crate::medium::{NestedBsdf, NestedVolume, Volumes};
+use crate::medium::{Homogeneous, NestedBsdf, NestedVolume, Phase, Volumes};
 use crate::render::RenderSettings;
 use crate::shape::Shape;
 use crate::texture::Texture;
@@ -27,6 +27,10 @@ pub struct Scene {
     lights: Vec<Light>,
     environment: Vec<u32>,
     nested: Option<Volumes>,
+    media: Vec<Homogeneous>,
+    /// Per shape: the media inside and outside it (Mitsuba's `interior`, `exterior`).
+    shape_media: Vec<(Option<u32>, Option<u32>)>,
+    camera_medium: Option<u32>,
     /// The camera.
     pub camera: Camera,
     /// The integrator and its parameters.
@@ -52,6 +56,9 @@ pub struct SceneBuilder {
     instances: Vec<(u32, glam::Affine3A)>,
     /// Nested volumes by material id (snell's `priority` extension).
     nested: Vec<(u32, NestedVolume)>,
+    media: Vec<Homogeneous>,
+    shape_media: Vec<(u32, Option<u32>, Option<u32>)>,
+    camera_medium: Option<u32>,
     camera: Option<Camera>,
     integrator: Integrator,
     settings: RenderSettings,
@@ -70,6 +77,9 @@ impl SceneBuilder {
             groups: Vec::new(),
             instances: Vec::new(),
             nested: Vec::new(),
+            media: Vec::new(),
+            shape_media: Vec::new(),
+            camera_medium: None,
             camera: None,
             integrator: Integrator::default(),
             settings: RenderSettings::default(),
@@ -81,6 +91,70 @@ impl SceneBuilder {
         validate_material(&m)?;
         self.materials.push(m);
         Ok(self.materials.len() as u32 - 1)
+    }
+
+    /// Adds a participating medium, returning its id.
+    pub fn medium(&mut self, m: Homogeneous) -> Result<u32, RenderError> {
+        if !(m.sigma_t.is_finite() && m.sigma_t.min_element() >= 0.0) {
+            return Err(RenderError::invalid(
+                "medium sigma_t",
+                m.sigma_t,
+                "finite values ≥ 0",
+            ));
+        }
+        if !(m.albedo.min_element() >= 0.0 && m.albedo.max_element() <= 1.0) {
+            return Err(RenderError::invalid(
+                "medium albedo",
+                m.albedo,
+                "values in [0, 1]",
+            ));
+        }
+        match m.phase {
+            Phase::Isotropic => {}
+            Phase::HenyeyGreenstein { g } => {
+                if !(g > -1.0 && g < 1.0) {
+                    return Err(RenderError::invalid("hg phase g", g, "a value in (−1, 1)"));
+                }
+            }
+        }
+        self.media.push(m);
+        Ok(self.media.len() as u32 - 1)
+    }
+
+    /// Puts media inside and outside shape `shape` (Mitsuba's `interior` and `exterior`): a ray
+    /// leaving the surface on the side its geometric normal points to enters `exterior`, on the
+    /// other side `interior`.
+    pub fn shape_media(
+        &mut self,
+        shape: u32,
+        interior: Option<u32>,
+        exterior: Option<u32>,
+    ) -> Result<(), RenderError> {
+        self.check_shape_medium(shape, interior)?;
+        self.check_shape_medium(shape, exterior)?;
+        self.shape_media.push((shape, interior, exterior));
+        Ok(())
+    }
+
+    fn check_shape_medium(&self, shape: u32, m: Option<u32>) -> Result<(), RenderError> {
+        if shape as usize >= self.shapes.len() {
+            return Err(RenderError::invalid("shape id", shape, "a shape added"));
+        }
+        match m {
+            Some(m) if m as usize >= self.media.len() => {
+                Err(RenderError::invalid("medium id", m, "a medium added"))
+            }
+            Some(_) | None => Ok(()),
+        }
+    }
+
+    /// Puts the camera in medium `m` (Mitsuba's medium inside a `<sensor>`).
+    pub fn camera_medium(&mut self, m: u32) -> Result<(), RenderError> {
+        if m as usize >= self.media.len() {
+            return Err(RenderError::invalid("medium id", m, "a medium added"));
+        }
+        self.camera_medium = Some(m);
+        Ok(())
     }
 
     /// Adds the boundary of a nested volume (snell's `priority` extension, see [`crate::medium`]) as
@@ -103,7 +177,14 @@ impl SceneBuilder {
             ));
         }
         let id = self.material(bsdf.to_bsdf())?;
-        self.nested.push((id, NestedVolume { priority, bsdf }));
+        self.nested.push((
+            id,
+            NestedVolume {
+                priority,
+                bsdf,
+                medium: None,
+            },
+        ));
         Ok(id)
     }
 
@@ -293,8 +374,14 @@ impl SceneBuilder {
         let nested = (!self.nested.is_empty()).then(|| {
             let mut by_material = vec![None; self.materials.len()];
             let mut world_ior = 1.0;
-            for (m, v) in std::mem::take(&mut self.nested) {
+            for (m, mut v) in std::mem::take(&mut self.nested) {
                 world_ior = v.bsdf.ext_ior();
+                // The volume's medium: the interior of (the first of) its shapes.
+                v.medium = self
+                    .shape_media
+                    .iter()
+                    .find(|(s, i, _)| self.shape_material[*s as usize] == m && i.is_some())
+                    .and_then(|x| x.1);
                 by_material[m as usize] = Some(v);
             }
             let shapes = (0..self.shapes.len() as u32)
@@ -302,6 +389,13 @@ impl SceneBuilder {
                 .collect();
             Volumes::new(world_ior, by_material, shapes)
         });
+        let mut shape_media = Vec::new();
+        if !self.shape_media.is_empty() {
+            shape_media = vec![(None, None); self.shapes.len()];
+            for &(s, i, e) in &self.shape_media {
+                shape_media[s as usize] = (i, e);
+            }
+        }
         // Each group is built once; its shapes take the ids after the direct shapes, in order.
         let mut groups = Vec::with_capacity(self.groups.len());
         for shapes in std::mem::take(&mut self.groups) {
@@ -326,6 +420,9 @@ impl SceneBuilder {
             lights: self.lights,
             environment,
             nested,
+            media: self.media,
+            shape_media,
+            camera_medium: self.camera_medium,
             camera,
             integrator: self.integrator,
             settings: self.settings,
@@ -562,6 +659,33 @@ impl Scene {
     #[inline]
     pub fn nested(&self) -> Option<&Volumes> {
         self.nested.as_ref()
+    }
+
+    /// The participating media.
+    pub fn media(&self) -> &[Homogeneous] {
+        &self.media
+    }
+
+    /// The media (interior, exterior) of the shape that was hit; (None, None) for a shape that is
+    /// no medium boundary.
+    #[inline]
+    pub fn shape_media(&self, hit: &SurfaceHit) -> (Option<u32>, Option<u32>) {
+        self.shape_media
+            .get(hit.shape as usize)
+            .copied()
+            .unwrap_or((None, None))
+    }
+
+    /// Whether the hit surface bounds a medium (Mitsuba's `is_medium_transition`).
+    #[inline]
+    pub fn is_medium_transition(&self, hit: &SurfaceHit) -> bool {
+        let (i, e) = self.shape_media(hit);
+        i.is_some() || e.is_some()
+    }
+
+    /// The medium the camera is in.
+    pub fn camera_medium(&self) -> Option<u32> {
+        self.camera_medium
     }
 
     /// The area light of the shape that was hit, with its id, if it emits.

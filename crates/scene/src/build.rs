@@ -34,6 +34,8 @@ mod bsdf_principled;
 mod bsdf_rough;
 #[path = "emitters.rs"]
 mod emitters;
+#[path = "media.rs"]
+mod media;
 #[path = "shapes.rs"]
 mod shapes;
 
@@ -149,6 +151,10 @@ pub(crate) struct Builder<'a> {
     /// The `priority` (snell's nested-dielectric extension) the last `dielectric` or
     /// `roughdielectric` read, with where it was written; taken by [`Builder::material`].
     pending_priority: Option<(u32, Location)>,
+    /// The media (interior, exterior) the shape being read bounds; taken by [`Builder::shape`].
+    pending_media: (Option<u32>, Option<u32>),
+    /// Medium id per `<medium>` element (by address), so a referenced medium is added once.
+    medium_cache: HashMap<usize, u32>,
     /// The first nested dielectric's `ext_ior` and where it was declared (all must agree).
     world_ior: Option<(f32, Location)>,
     default_material: Option<u32>,
@@ -252,6 +258,8 @@ impl<'a> Builder<'a> {
             b: SceneBuilder::new(name),
             material_cache: HashMap::new(),
             pending_priority: None,
+            pending_media: (None, None),
+            medium_cache: HashMap::new(),
             world_ior: None,
             default_material: None,
             black_material: None,
@@ -366,7 +374,17 @@ impl<'a> Builder<'a> {
                         other => return Err(internal(c, other)),
                     }
                 }
-                "medium" | "phase" | "volume" | "film" | "rfilter" | "sampler" => {
+                "medium" => {
+                    if c.attr("id").is_none() {
+                        self.warnings.push(Warning {
+                            location: c.loc.clone(),
+                            message: "a <medium> without an id at the top level is never used"
+                                .into(),
+                        });
+                    }
+                    self.medium(c)?;
+                }
+                "phase" | "volume" | "film" | "rfilter" | "sampler" => {
                     // Named by the table (e.g. 'homogeneous' is not supported yet).
                     let spec = plugin_type(c)?;
                     if matches!(c.tag.as_str(), "film" | "rfilter" | "sampler") {
@@ -543,6 +561,7 @@ impl<'a> Builder<'a> {
         if let Some(s) = samplers.first() {
             self.sampler(s.elem)?;
         }
+        self.sensor_medium(&p)?;
         p.finish(&mut self.warnings)?;
         // The orthographic sensor has no fov (Mitsuba rejects one: the params table has none) and
         // takes its extent from to_world's scale.
@@ -693,6 +712,24 @@ impl<'a> Builder<'a> {
                 hide_emitters: p.bool("hide_emitters", false)?,
             },
             "whitted" => Integrator::whitted().with_max_depth(depth(16)? as i32),
+            // Mitsuba's volumetric path tracers (`volpathmis` weighs the channels of a chromatic
+            // medium by MIS, which snell's `volpath` always does: the same image).
+            "volpath" | "volpathmis" => {
+                if spec.name == "volpathmis" {
+                    self.warnings.push(Warning {
+                        location: e.loc.clone(),
+                        message: "integrator 'volpathmis': snell renders it as its 'volpath', \
+                                  which already combines the colour channels' distance sampling \
+                                  by MIS (the same image)"
+                            .into(),
+                    });
+                }
+                Integrator::VolPath {
+                    max_depth: depth(-1)? as i32,
+                    rr_depth: p.int("rr_depth", 5, 1..=1_000_000)? as u32,
+                    hide_emitters: p.bool("hide_emitters", false)?,
+                }
+            }
             // Mitsuba's particle tracer: max_depth −1, rr_depth 5, as `path`.
             "ptracer" => Integrator::PTracer {
                 max_depth: depth(-1)? as i32,
@@ -1185,11 +1222,17 @@ impl<'a> Builder<'a> {
             _ => {}
         }
         let (shape, material, radiance) = self.shape_parts(e)?;
-        match radiance {
+        let id = match radiance {
             None => self.b.shape(shape, material),
             Some(r) => self.b.emitter(shape, material, r),
         }
         .map_err(render_err(&e.loc))?;
+        let (interior, exterior) = std::mem::take(&mut self.pending_media);
+        if interior.is_some() || exterior.is_some() {
+            self.b
+                .shape_media(id, interior, exterior)
+                .map_err(render_err(&e.loc))?;
+        }
         Ok(())
     }
 
@@ -1226,25 +1269,7 @@ impl<'a> Builder<'a> {
         }
         .map_err(render_err(&e.loc))?
         .flip_normals(flip);
-        for k in ["interior", "exterior"] {
-            if p.named_object(if k == "interior" {
-                "interior"
-            } else {
-                "exterior"
-            })
-            .is_some()
-            {
-                return Err(unsupported(
-                    &e.loc,
-                    format!("a shape's {k} medium"),
-                    Some("snell renders surfaces only"),
-                ));
-            }
-        }
-        let media = p.objects("medium");
-        if let Some(m) = media.first() {
-            return Err(unsupported(&m.loc, "<medium> (participating media)", None));
-        }
+        self.pending_media = self.shape_media(&p)?;
         let emitters = p.objects("emitter");
         let radiance = match emitters[..] {
             [] => None,

@@ -712,8 +712,16 @@ pub static PLUGINS: &[Plugin] = &[
         ),
         params: &[r("max_depth")],
     },
-    later(Integrator, "volpath", MEDIA),
-    later(Integrator, "volpathmis", MEDIA),
+    yes(
+        Integrator,
+        "volpath",
+        &[r("max_depth"), r("rr_depth"), r("hide_emitters")],
+    ),
+    yes(
+        Integrator,
+        "volpathmis",
+        &[r("max_depth"), r("rr_depth"), r("hide_emitters")],
+    ),
     yes(
         Integrator,
         "ptracer",
@@ -741,10 +749,20 @@ pub static PLUGINS: &[Plugin] = &[
         "volumetric primitives (differentiable rendering)",
     ),
     // ----- media, phase functions, volumes
-    later(Medium, "homogeneous", MEDIA),
+    yes(
+        Medium,
+        "homogeneous",
+        &[
+            r("sigma_t"),
+            r("albedo"),
+            r("scale"),
+            r("sample_emitters"),
+            r("has_spectral_extinction"),
+        ],
+    ),
     later(Medium, "heterogeneous", MEDIA),
-    later(Phase, "isotropic", MEDIA),
-    later(Phase, "hg", MEDIA),
+    yes(Phase, "isotropic", &[]),
+    yes(Phase, "hg", &[r("g")]),
     later(Phase, "rayleigh", MEDIA),
     later(Phase, "sggx", MEDIA),
     later(Phase, "tabphase", MEDIA),

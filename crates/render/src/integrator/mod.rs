@@ -7,6 +7,7 @@
 
 mod path;
 mod ptracer;
+mod volpath;
 mod whitted;
 
 use std::fmt;
@@ -31,15 +32,18 @@ pub enum IntegratorKind {
     Direct,
     /// [`Integrator::PTracer`].
     PTracer,
+    /// [`Integrator::VolPath`].
+    VolPath,
 }
 
 impl IntegratorKind {
     /// Every kind, in the order the CLI lists them.
-    pub const ALL: [IntegratorKind; 4] = [
+    pub const ALL: [IntegratorKind; 5] = [
         IntegratorKind::Path,
         IntegratorKind::Direct,
         IntegratorKind::Whitted,
         IntegratorKind::PTracer,
+        IntegratorKind::VolPath,
     ];
 
     /// The name the CLI, Python and scene files use.
@@ -49,6 +53,7 @@ impl IntegratorKind {
             IntegratorKind::Path => "path",
             IntegratorKind::Direct => "direct",
             IntegratorKind::PTracer => "ptracer",
+            IntegratorKind::VolPath => "volpath",
         }
     }
 }
@@ -62,13 +67,13 @@ impl fmt::Display for IntegratorKind {
 impl FromStr for IntegratorKind {
     type Err = RenderError;
 
-    /// `path`, `direct`, `whitted` or `ptracer`; anything else is an error naming them.
+    /// `path`, `direct`, `whitted`, `ptracer` or `volpath`; anything else is an error naming them.
     fn from_str(s: &str) -> Result<Self, RenderError> {
         IntegratorKind::ALL
             .into_iter()
             .find(|k| k.name() == s)
             .ok_or_else(|| {
-                RenderError::invalid("integrator", s, "path, direct, whitted or ptracer")
+                RenderError::invalid("integrator", s, "path, direct, whitted, ptracer or volpath")
             })
     }
 }
@@ -114,6 +119,18 @@ pub enum Integrator {
         /// Hide directly visible emitters.
         hide_emitters: bool,
     },
+    /// Mitsuba 3's `volpath`: the path tracer with participating media (free-flight sampling,
+    /// phase-function and light sampling combined by MIS, next-event estimation through media and
+    /// `null` surfaces with closed-form transmittance). On surfaces it is `path`.
+    VolPath {
+        /// Longest path in vertices (−1: unbounded; 1: only emitters seen directly); scattering in
+        /// a medium counts as a vertex.
+        max_depth: i32,
+        /// Depth from which Russian roulette may end a path.
+        rr_depth: u32,
+        /// Hide directly visible emitters (and the environment behind the scene).
+        hide_emitters: bool,
+    },
 }
 
 impl Default for Integrator {
@@ -140,6 +157,7 @@ impl Integrator {
             Integrator::Path { .. } => IntegratorKind::Path,
             Integrator::Direct { .. } => IntegratorKind::Direct,
             Integrator::PTracer { .. } => IntegratorKind::PTracer,
+            Integrator::VolPath { .. } => IntegratorKind::VolPath,
         }
     }
 
@@ -174,6 +192,15 @@ impl Integrator {
                 rr_depth,
                 hide_emitters,
             },
+            Integrator::VolPath {
+                rr_depth,
+                hide_emitters,
+                ..
+            } => Integrator::VolPath {
+                max_depth,
+                rr_depth,
+                hide_emitters,
+            },
         }
     }
 
@@ -189,7 +216,9 @@ impl Integrator {
             Integrator::Whitted { max_depth } => max_depth as i32,
             Integrator::Path { max_depth, .. } => max_depth,
             Integrator::Direct { .. } => 2,
-            Integrator::PTracer { max_depth, .. } => max_depth,
+            Integrator::PTracer { max_depth, .. } | Integrator::VolPath { max_depth, .. } => {
+                max_depth
+            }
         };
         let mut it = match kind {
             None => self,
@@ -200,6 +229,11 @@ impl Integrator {
                 hide_emitters: false,
             },
             Some(IntegratorKind::PTracer) => Integrator::PTracer {
+                max_depth: depth,
+                rr_depth: 5,
+                hide_emitters: false,
+            },
+            Some(IntegratorKind::VolPath) => Integrator::VolPath {
                 max_depth: depth,
                 rr_depth: 5,
                 hide_emitters: false,
@@ -247,9 +281,10 @@ impl Integrator {
                 },
                 settings,
             )),
-            Integrator::Whitted { .. } | Integrator::Path { .. } | Integrator::Direct { .. } => {
-                None
-            }
+            Integrator::Whitted { .. }
+            | Integrator::Path { .. }
+            | Integrator::Direct { .. }
+            | Integrator::VolPath { .. } => None,
         }
     }
 
@@ -278,6 +313,22 @@ impl Integrator {
                 rr_depth,
                 hide_emitters,
             } => path::radiance(
+                scene,
+                ray,
+                t_max,
+                path::Params {
+                    max_depth,
+                    rr_depth,
+                    hide_emitters,
+                },
+                sampler,
+                rays,
+            ),
+            Integrator::VolPath {
+                max_depth,
+                rr_depth,
+                hide_emitters,
+            } => volpath::radiance(
                 scene,
                 ray,
                 t_max,

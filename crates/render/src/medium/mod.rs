@@ -1,5 +1,7 @@
-//! Nested dielectrics by priority (Schmidt and Budge 2002, "Simple Nested Dielectrics in Ray Traced
-//! Images"), snell's extension of Mitsuba's per-surface convention.
+//! Media: participating media ([`Homogeneous`], `homogeneous.rs`, assigned to shapes' insides and
+//! outsides and to the camera as Mitsuba does, rendered by the `volpath` integrator), and nested
+//! dielectrics by priority (Schmidt and Budge 2002, "Simple Nested Dielectrics in Ray Traced
+//! Images"), snell's extension of Mitsuba's per-surface convention, below.
 //!
 //! A nested volume is a closed shape (or several sharing one BSDF) whose `dielectric` or
 //! `roughdielectric` has a `priority` ≥ 1; its index is the BSDF's `int_ior`, and the index outside
@@ -14,6 +16,10 @@
 //!
 //! Surfaces of nested volumes closer than [`coincident_window`] along a ray (touching volumes: a
 //! water surface modelled on a glass wall) are crossed together, as one interface.
+
+pub mod homogeneous;
+
+pub use homogeneous::{Homogeneous, Phase};
 
 use crate::bsdf::{Bsdf, Dielectric, RoughDielectric};
 use crate::core::{Ray, SurfaceHit, spawn_ray};
@@ -89,6 +95,8 @@ pub struct NestedVolume {
     pub priority: u32,
     /// The boundary (its `int_ior` is the volume's index).
     pub bsdf: NestedBsdf,
+    /// The participating medium inside (its shapes' `interior`, for `volpath`).
+    pub medium: Option<u32>,
 }
 
 /// The volumes a point lies inside, each with how many of its shapes hold the point (the shapes of
@@ -204,6 +212,14 @@ impl Volumes {
             }
         }
         best.map(|b| b.1)
+    }
+
+    /// The participating medium at the points `stack` describes: the owner's (none outside every
+    /// volume).
+    pub fn medium(&self, stack: &MediumStack) -> Option<u32> {
+        self.owner(stack)
+            .and_then(|v| self.volume(v))
+            .and_then(|x| x.medium)
     }
 
     /// The index of the medium the owner `owner` fills.
