@@ -4,7 +4,7 @@
 
 use crate::Color;
 use crate::accel::{Geometry, Instance, ShapeGroup};
-use crate::bsdf::{Bsdf, Conductor, Principled, Roughness};
+use crate::bsdf::{Bsdf, Conductor, Principled, PrincipledThin, Roughness};
 use crate::camera::Camera;
 use crate::core::{Ray, SurfaceHit};
 use crate::error::RenderError;
@@ -408,6 +408,7 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
             validate_material(&m.nested)
         }
         Bsdf::Principled(m) => validate_principled(m),
+        Bsdf::PrincipledThin(m) => validate_principled_thin(m),
     }
 }
 
@@ -449,6 +450,73 @@ fn validate_principled(m: &Principled) -> Result<(), RenderError> {
             m.main_specular_sampling_rate,
             "> 0 (the main specular lobe must be sampled)",
         ));
+    }
+    Ok(())
+}
+
+/// `principledthin`: every texture finite and ≥ 0, spec_trans in [0, 1] and diff_trans in [0, 2]
+/// (outside, a lobe weight or choice probability would be negative), η > 0 everywhere, the
+/// sampling rates finite and ≥ 0.
+fn validate_principled_thin(m: &PrincipledThin) -> Result<(), RenderError> {
+    for (what, t) in [
+        ("base_color", &m.base_color),
+        ("roughness", &m.roughness),
+        ("anisotropic", &m.anisotropic),
+        ("spec_tint", &m.spec_tint),
+        ("sheen", &m.sheen),
+        ("sheen_tint", &m.sheen_tint),
+        ("flatness", &m.flatness),
+        ("diff_trans", &m.diff_trans),
+        ("eta", &m.eta),
+    ] {
+        check_texture(what, t)?;
+    }
+    check_unit_texture("spec_trans", &m.spec_trans)?;
+    if m.diff_trans.max_value() > 2.0 {
+        return Err(RenderError::invalid(
+            "diff_trans",
+            m.diff_trans.max_value(),
+            "values in [0, 2]",
+        ));
+    }
+    let eta_min = match &m.eta {
+        Texture::Constant(c) => c.min_element(),
+        Texture::Checkerboard { color0, color1, .. } => {
+            color0.min_element().min(color1.min_element())
+        }
+        Texture::Bitmap { image, .. } => image
+            .pixels
+            .iter()
+            .fold(f32::INFINITY, |a, p| a.min(p.min_element())),
+    };
+    if eta_min <= 0.0 {
+        return Err(RenderError::invalid(
+            "eta",
+            eta_min,
+            "a finite index of refraction > 0 everywhere",
+        ));
+    }
+    for (what, r) in [
+        (
+            "specular_reflectance_sampling_rate",
+            m.specular_reflectance_sampling_rate,
+        ),
+        (
+            "specular_transmittance_sampling_rate",
+            m.specular_transmittance_sampling_rate,
+        ),
+        (
+            "diffuse_reflectance_sampling_rate",
+            m.diffuse_reflectance_sampling_rate,
+        ),
+        (
+            "diffuse_transmittance_sampling_rate",
+            m.diffuse_transmittance_sampling_rate,
+        ),
+    ] {
+        if !(r.is_finite() && r >= 0.0) {
+            return Err(RenderError::invalid(what, r, "finite and ≥ 0"));
+        }
     }
     Ok(())
 }

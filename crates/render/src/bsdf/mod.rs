@@ -31,7 +31,9 @@
 //! light only. [`Plastic`] has a delta (coating) and a diffuse lobe.
 //!
 //! [`Principled`] (`principled.rs`) is Mitsuba's Disney BSDF: diffuse, sheen, clearcoat and GGX
-//! reflection and transmission lobes mixed by textured weights.
+//! reflection and transmission lobes mixed by textured weights. [`PrincipledThin`]
+//! (`principledthin.rs`) is its thin-sheet variant: the same diffuse and GGX reflection, plus
+//! diffuse and unbent glossy transmission, alike from both sides.
 //!
 //! `layered.rs` holds the BSDFs made of others: `null` (the null lobe, [`BsdfFlags::NULL`]),
 //! [`Mask`] (the nested BSDF or the null lobe, by a textured opacity) and [`Blend`] (two BSDFs mixed
@@ -47,6 +49,7 @@ mod layered;
 pub mod microfacet;
 mod plastic;
 mod principled;
+mod principledthin;
 mod roughconductor;
 mod roughdielectric;
 mod roughplastic;
@@ -60,6 +63,7 @@ pub use layered::{Blend, Mask, NormalMap};
 pub use microfacet::{MicrofacetDistribution, MicrofacetType, Roughness};
 pub use plastic::{PLASTIC_EXT_IOR, PLASTIC_INT_IOR, Plastic, fresnel_diffuse_reflectance};
 pub use principled::{Principled, principled_eta_from_specular};
+pub use principledthin::PrincipledThin;
 pub use roughconductor::RoughConductor;
 pub use roughdielectric::RoughDielectric;
 pub use roughplastic::RoughPlastic;
@@ -359,6 +363,9 @@ pub enum Bsdf {
     /// Mitsuba's `principled`: the Disney BSDF (diffuse, sheen, metallic and dielectric GGX
     /// reflection and transmission, clearcoat), every weight textured.
     Principled(Box<Principled>),
+    /// Mitsuba's `principledthin`: the Disney BSDF of a thin sheet (diffuse and GGX reflection,
+    /// diffuse and unbent GGX transmission), every weight textured.
+    PrincipledThin(Box<PrincipledThin>),
 }
 
 impl Bsdf {
@@ -383,6 +390,7 @@ impl Bsdf {
             Bsdf::Blend(m) => m.flags(),
             Bsdf::NormalMap(m) => m.flags(),
             Bsdf::Principled(m) => m.flags(),
+            Bsdf::PrincipledThin(m) => m.flags(),
         }
     }
 
@@ -406,6 +414,7 @@ impl Bsdf {
             Bsdf::Blend(m) => m.sample(ctx, h, u1, u2),
             Bsdf::NormalMap(m) => m.sample(ctx, h, u1, u2),
             Bsdf::Principled(m) => m.sample(ctx, h, u1, u2),
+            Bsdf::PrincipledThin(m) => m.sample(ctx, h, u1, u2),
         }
     }
 
@@ -425,6 +434,7 @@ impl Bsdf {
             Bsdf::Blend(m) => m.eval(ctx, h, wi),
             Bsdf::NormalMap(m) => m.eval(ctx, h, wi),
             Bsdf::Principled(m) => m.eval(ctx, h, wi),
+            Bsdf::PrincipledThin(m) => m.eval(ctx, h, wi),
         }
     }
 
@@ -444,6 +454,7 @@ impl Bsdf {
             Bsdf::Blend(m) => m.pdf(ctx, h, wi),
             Bsdf::NormalMap(m) => m.pdf(ctx, h, wi),
             Bsdf::Principled(m) => m.pdf(ctx, h, wi),
+            Bsdf::PrincipledThin(m) => m.pdf(ctx, h, wi),
         }
     }
 }

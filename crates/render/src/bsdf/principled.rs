@@ -76,7 +76,7 @@ pub fn principled_eta_from_specular(specular: f32) -> f32 {
 
 /// Schlick's weight (1 − c)⁵, with 1 − c clamped into [0, 1].
 #[inline]
-fn schlick_weight(c: f32) -> f32 {
+pub(super) fn schlick_weight(c: f32) -> f32 {
     let m = (1.0 - c).clamp(0.0, 1.0);
     let m2 = m * m;
     m2 * m2 * m
@@ -88,6 +88,15 @@ fn gtr1_d(alpha: f32, m: Vec3) -> f32 {
     let a2 = alpha * alpha;
     let r = (a2 - 1.0) / (PI * a2.ln() * (1.0 + (a2 - 1.0) * m.z * m.z));
     if r * m.z > 1e-20 { r } else { 0.0 }
+}
+
+/// α_x, α_y of the GGX lobes from roughness and anisotropy (Burley 2012, addendum B.2: α =
+/// roughness², stretched by the aspect √(1 − 0.9 anisotropic)), with Mitsuba's floor 0.001.
+#[inline]
+pub(super) fn disney_alphas(roughness: f32, anisotropic: f32) -> (f32, f32) {
+    let r2 = roughness * roughness;
+    let aspect = (1.0 - 0.9 * anisotropic).sqrt();
+    ((r2 / aspect).max(0.001), (r2 * aspect).max(0.001))
 }
 
 /// Smith's masking for isotropic GGX with α, as the clearcoat uses it: 0 when `v` sees the back of
@@ -108,7 +117,7 @@ fn smith_ggx1(v: Vec3, m: Vec3, alpha: f32) -> f32 {
 /// Whether `wo` and `wi` see the facet `m` from the sides a reflection (or a refraction) needs,
 /// `m` taken on the side of `wo`'s macro surface.
 #[inline]
-fn compatible(m: Vec3, wo: Vec3, wi: Vec3, cos_o: f32, reflection: bool) -> bool {
+pub(super) fn compatible(m: Vec3, wo: Vec3, wi: Vec3, cos_o: f32, reflection: bool) -> bool {
     let ms = if cos_o < 0.0 { -m } else { m };
     wo.dot(ms) > 0.0
         && if reflection {
@@ -184,15 +193,13 @@ impl Principled {
         }
     }
 
-    /// α_x, α_y from roughness and anisotropy (Burley 2012, addendum B.2; Mitsuba's floor 0.001).
+    /// α_x, α_y from roughness and anisotropy.
     fn alphas(&self, roughness: f32, anisotropic: f32) -> (f32, f32) {
-        let r2 = roughness * roughness;
         if !self.has_anisotropic {
-            let a = r2.max(0.001);
+            let a = (roughness * roughness).max(0.001);
             return (a, a);
         }
-        let aspect = (1.0 - 0.9 * anisotropic).sqrt();
-        ((r2 / aspect).max(0.001), (r2 * aspect).max(0.001))
+        disney_alphas(roughness, anisotropic)
     }
 
     fn at(&self, uv: Vec2) -> At {
@@ -513,7 +520,7 @@ impl Default for Principled {
 
 /// The base colour normalised by its luminance (white where it is black), the tint Mitsuba uses.
 #[inline]
-fn tint(base: Color) -> Color {
+pub(super) fn tint(base: Color) -> Color {
     let lum = luminance(base);
     if lum > 0.0 { base / lum } else { Color::ONE }
 }
