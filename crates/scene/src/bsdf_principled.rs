@@ -1,12 +1,12 @@
 //! `principled` (Mitsuba 3.9's `principled.cpp`): the Disney BSDF with Mitsuba's names, defaults
-//! and its rules for `eta` and `specular`. A child module of `build`, so it builds textures with
-//! the same [`Builder`].
+//! and its rules for `eta` and `specular`; and `principledthin` (`principledthin.cpp`), its thin
+//! sheet. A child module of `build`, so it builds textures with the same [`Builder`].
 
 use super::Builder;
 use crate::error::SceneError;
 use crate::params::{Params, bad};
 use snell_render::Color;
-use snell_render::bsdf::{Bsdf, Principled, principled_eta_from_specular};
+use snell_render::bsdf::{Bsdf, Principled, PrincipledThin, principled_eta_from_specular};
 use snell_render::texture::Texture;
 
 impl<'a> Builder<'a> {
@@ -44,6 +44,28 @@ impl<'a> Builder<'a> {
         m.clearcoat_sampling_rate = rate(p, "clearcoat_sampling_rate")?;
         m.diffuse_reflectance_sampling_rate = rate(p, "diffuse_reflectance_sampling_rate")?;
         Ok(Bsdf::Principled(Box::new(m)))
+    }
+
+    /// `principledthin`: every weight and `eta` (default 1.5; no `specular` here) a texture.
+    /// Mitsuba's flags for given parameters change nothing the values would not: an absent weight
+    /// is 0, and a given anisotropy of 0 stretches α by 1.
+    pub(super) fn principled_thin(&mut self, p: &Params<'a>) -> Result<Bsdf, SceneError> {
+        let mut m = PrincipledThin::new();
+        m.base_color = self.texture_param(p, "base_color", Color::splat(0.5))?;
+        m.roughness = self.principled_weight(p, "roughness", 0.5)?;
+        m.anisotropic = self.principled_weight(p, "anisotropic", 0.0)?;
+        m.spec_trans = self.principled_weight(p, "spec_trans", 0.0)?;
+        m.eta = self.principled_weight(p, "eta", 1.5)?;
+        m.spec_tint = self.principled_weight(p, "spec_tint", 0.0)?;
+        m.sheen = self.principled_weight(p, "sheen", 0.0)?;
+        m.sheen_tint = self.principled_weight(p, "sheen_tint", 0.0)?;
+        m.flatness = self.principled_weight(p, "flatness", 0.0)?;
+        m.diff_trans = self.principled_weight(p, "diff_trans", 0.0)?;
+        m.specular_reflectance_sampling_rate = rate(p, "specular_reflectance_sampling_rate")?;
+        m.specular_transmittance_sampling_rate = rate(p, "specular_transmittance_sampling_rate")?;
+        m.diffuse_reflectance_sampling_rate = rate(p, "diffuse_reflectance_sampling_rate")?;
+        m.diffuse_transmittance_sampling_rate = rate(p, "diffuse_transmittance_sampling_rate")?;
+        Ok(Bsdf::PrincipledThin(Box::new(m)))
     }
 }
 

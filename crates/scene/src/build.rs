@@ -76,6 +76,7 @@ plugin_enum!(
         BlendBsdf = "blendbsdf",
         NormalMap = "normalmap",
         Principled = "principled",
+        PrincipledThin = "principledthin",
     }
 );
 
@@ -864,6 +865,7 @@ impl<'a> Builder<'a> {
             BsdfPlugin::BlendBsdf => self.blend_bsdf(e, &p)?,
             BsdfPlugin::NormalMap => self.normalmap_bsdf(e, &p)?,
             BsdfPlugin::Principled => self.principled(&p)?,
+            BsdfPlugin::PrincipledThin => self.principled_thin(&p)?,
         };
         p.finish(&mut self.warnings)?;
         Ok(m)
