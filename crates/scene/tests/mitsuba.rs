@@ -33,6 +33,7 @@ const SCENES: &[&str] = &[
     "plastics",
     "cylinders",
     "principled",
+    "principled_thin",
 ];
 
 fn root() -> PathBuf {
