@@ -12,7 +12,8 @@ use glam::{Vec2, Vec3};
 use snell_render::Color;
 use snell_render::bsdf::{
     Bsdf, BsdfContext, Conductor, Dielectric, LocalHit, MicrofacetType, PLASTIC_EXT_IOR,
-    PLASTIC_INT_IOR, Plastic, Principled, RoughConductor, RoughDielectric, RoughPlastic, Roughness,
+    PLASTIC_INT_IOR, Plastic, Principled, PrincipledThin, RoughConductor, RoughDielectric,
+    RoughPlastic, Roughness,
 };
 use snell_render::sampling::Pcg32;
 use snell_render::showcase::{GOLD_ETA, GOLD_K};
@@ -108,7 +109,30 @@ fn bsdfs() -> Vec<(&'static str, Bsdf)> {
             "principled_all_lobes",
             Bsdf::Principled(Box::new(all_lobes())),
         ),
+        (
+            "principledthin_default",
+            Bsdf::PrincipledThin(Box::new(PrincipledThin::new())),
+        ),
+        (
+            "principledthin_all_lobes",
+            Bsdf::PrincipledThin(Box::new(thin_all_lobes())),
+        ),
     ]
+}
+
+/// A thin principled sheet with every lobe on (α = 0.3 for the specular reflection).
+fn thin_all_lobes() -> PrincipledThin {
+    let c = |v: f32| Texture::Constant(Color::splat(v));
+    let mut p = PrincipledThin::new();
+    p.base_color = Texture::Constant(Color::new(0.6, 0.3, 0.1));
+    p.roughness = c(0.3f32.sqrt());
+    p.spec_trans = c(0.5);
+    p.diff_trans = c(0.8);
+    p.spec_tint = c(0.3);
+    p.sheen = c(0.5);
+    p.sheen_tint = c(0.5);
+    p.flatness = c(0.3);
+    p
 }
 
 /// A principled BSDF with every lobe on (α = 0.3 for the main lobes, as the others here).
