@@ -1,6 +1,6 @@
 //! Mitsuba 3's `principledthin` BSDF: the thin-surface variant of the Disney BSDF (Burley 2015,
-//! "Extending the Disney BRDF to a BSDF with Integrated Subsurface Scattering", section 5.4), for
-//! leaves, paper, cloth and panes modelled as a single sheet with no inside.
+//! "Extending the Disney BRDF to a BSDF with Integrated Subsurface Scattering"), for leaves,
+//! paper, cloth and panes modelled as a single sheet with no inside.
 //!
 //! A thin sheet looks the same from both sides: `wo` below the shading plane is mirrored through
 //! the origin onto the upper side, evaluated there, and `wi` mirrored back (the point mirror
