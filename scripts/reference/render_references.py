@@ -17,6 +17,7 @@ import mitsuba as mi
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENES = ["glass_sphere", "glass_of_water", "underwater", "mirror_metal", "gem", "frosted_glass",
           "rough_glass_of_water", "rough_metals", "plastics", "cylinders", "principled",
+          "principled_thin",
           # The reference of glass_of_water_nested.xml (snell's priority extension, which Mitsuba
           # rejects): the same cup of water as four explicit surfaces.
           "glass_of_water_cup"]

@@ -79,6 +79,7 @@ plugin_enum!(
         BlendBsdf = "blendbsdf",
         NormalMap = "normalmap",
         Principled = "principled",
+        PrincipledThin = "principledthin",
     }
 );
 
@@ -853,6 +854,7 @@ impl<'a> Builder<'a> {
             | Bsdf::Plastic(_)
             | Bsdf::RoughPlastic(_)
             | Bsdf::Principled(_)
+            | Bsdf::PrincipledThin(_)
             | Bsdf::Null
             | Bsdf::Mask(_)
             | Bsdf::Blend(_)
@@ -982,6 +984,7 @@ impl<'a> Builder<'a> {
             BsdfPlugin::BlendBsdf => self.blend_bsdf(e, &p)?,
             BsdfPlugin::NormalMap => self.normalmap_bsdf(e, &p)?,
             BsdfPlugin::Principled => self.principled(&p)?,
+            BsdfPlugin::PrincipledThin => self.principled_thin(&p)?,
         };
         p.finish(&mut self.warnings)?;
         Ok(m)

@@ -37,6 +37,7 @@ const SCENES: &[&str] = &[
     "plastics",
     "cylinders",
     "principled",
+    "principled_thin",
 ];
 /// Scenes snell renders compared with Mitsuba's render of another file: (snell's, Mitsuba's).
 const PAIRS: &[(&str, &str)] = &[("glass_of_water_nested", "glass_of_water_cup")];
