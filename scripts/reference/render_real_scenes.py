@@ -37,6 +37,8 @@ SCENES = {
     "instancing_shapegroup": None,
     "principled_textured_sphere": None,
     "blendbsdf_gold_roughplastic": (360, 270, 600, 450),
+    "water_spheres_medium_envmap": None,
+    "sss_bunny_roughglass": (360, 270, 600, 450),
 }
 
 

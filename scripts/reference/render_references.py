@@ -20,7 +20,9 @@ SCENES = ["glass_sphere", "glass_of_water", "underwater", "mirror_metal", "gem",
           "principled_thin",
           # The reference of glass_of_water_nested.xml (snell's priority extension, which Mitsuba
           # rejects): the same cup of water as four explicit surfaces.
-          "glass_of_water_cup"]
+          "glass_of_water_cup",
+          # Media, rendered with volpath by both.
+          "tinted_glass", "blue_pool", "murky_water"]
 RES = 128
 TEST_SPP = 64  # the sample count of crates/scene/tests/mitsuba.rs
 

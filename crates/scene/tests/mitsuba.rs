@@ -38,6 +38,9 @@ const SCENES: &[&str] = &[
     "cylinders",
     "principled",
     "principled_thin",
+    "tinted_glass",
+    "blue_pool",
+    "murky_water",
 ];
 /// Scenes snell renders compared with Mitsuba's render of another file: (snell's, Mitsuba's).
 const PAIRS: &[(&str, &str)] = &[("glass_of_water_nested", "glass_of_water_cup")];
@@ -105,7 +108,11 @@ fn compare(scene: &'static str, mitsuba: &str) -> Figures {
     ];
     let (s, _) = snell_scene::load_file(root().join(format!("scenes/{scene}.xml")), &defines)
         .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(s.integrator.name(), "path", "{scene}");
+    assert!(
+        ["path", "volpath"].contains(&s.integrator.name()),
+        "{scene}: {}",
+        s.integrator.name()
+    );
     let settings = s.settings.clone();
     assert_eq!(settings.spp, SPP, "{scene}");
     let (film, stats) = RenderJob::with_settings(&s, settings.clone())

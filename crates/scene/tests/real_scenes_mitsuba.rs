@@ -93,6 +93,8 @@ const SCENES: &[Compared] = &[
         None,
     ),
     ("veach_mis_roughconductor", None, None),
+    ("water_spheres_medium_envmap", None, None),
+    ("sss_bunny_roughglass", Some([360, 270, 600, 450]), None),
 ];
 
 fn read(path: &std::path::Path) -> Image {

@@ -72,6 +72,12 @@ pub(super) fn radiance(
         *rays += 1;
         let hit = scene.intersect(&ray, t_max);
         let t_surface = hit.map_or(t_max, |h| h.t);
+        // A ray that meets nothing cannot be inside a shape's medium (it left through an edge or a
+        // grazing hit where the surface was missed); only the camera's medium may be unbounded.
+        if hit.is_none() && medium.is_some() && medium != scene.camera_medium() && nested.is_none()
+        {
+            medium = None;
+        }
 
         // The medium along the segment: scatter inside it, or reach the surface through it.
         if let Some(m) = medium.map(|m| &media[m as usize]) {
@@ -111,7 +117,11 @@ pub(super) fn radiance(
                     }
                 }
                 let (wo, pdf) = m.phase.sample(ray.d, sampler.next_2d());
-                prev = Previous { p, pdf: Some(pdf) };
+                // Without light sampling here an emitter the phase sample finds counts whole.
+                prev = Previous {
+                    p,
+                    pdf: m.sample_emitters.then_some(pdf),
+                };
                 ray = Ray::new(p, wo);
                 t_max = f32::INFINITY;
                 if !roulette(&mut throughput, eta, depth, params.rr_depth, sampler) {
