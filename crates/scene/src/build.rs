@@ -400,10 +400,8 @@ impl<'a> Builder<'a> {
                     }
                     return Err(unsupported(
                         &c.loc,
-                        format!("<{}> (participating media)", c.tag),
-                        Some(
-                            "snell renders surfaces only: dielectric interfaces without absorption",
-                        ),
+                        format!("a top-level <{}>", c.tag),
+                        Some("a <phase> goes inside its <medium>; volumes are not supported yet"),
                     ));
                 }
                 other => {

@@ -119,19 +119,18 @@ fn unsupported_mitsuba_plugins_are_errors_not_substitutes() {
             ],
         );
     }
-    let e = err(&scene(r#"<medium type="homogeneous" id="m"/>"#));
+    let e = err(&scene(r#"<medium type="heterogeneous" id="m"/>"#));
     check(
         &e,
         3,
         15,
-        &["medium type 'homogeneous'", "not supported yet"],
+        &["medium type 'heterogeneous'", "not supported yet"],
     );
     let e = err(&scene(
-        r#"<shape type="sphere"><ref name="interior" id="m"/></shape><medium type="homogeneous" id="m"/>"#,
+        r#"<shape type="sphere"><ref name="interior" id="m"/></shape><medium type="homogeneous" id="m"><phase type="rayleigh"/></medium>"#,
     ));
     assert!(matches!(e, SceneError::Unsupported { .. }), "{e}");
-    let e = err(&scene(r#"<integrator type="volpath"/>"#));
-    check(&e, 3, 19, &["'volpath'", "not supported yet"]);
+    assert!(e.to_string().contains("rayleigh"), "{e}");
 }
 
 #[test]
