@@ -272,6 +272,13 @@ impl Geometry {
                     h
                 };
                 let hit = match shape.triangle(l) {
+                    // Most triangles lie nowhere near the short segment: a box test first.
+                    Some(v)
+                        if v[0].min(v[1]).min(v[2]).cmpgt(seg.max).any()
+                            || v[0].max(v[1]).max(v[2]).cmplt(seg.min).any() =>
+                    {
+                        None
+                    }
                     Some(v) => intersect_triangle(&tr, &v, span)
                         .and_then(|(t, b)| shape.hit_triangle(l, &v, t, b, s, first + l as u32)),
                     None => shape.hit_analytic(&start, span, s, first + l as u32),
