@@ -16,7 +16,7 @@ import mitsuba as mi
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENES = ["glass_sphere", "glass_of_water", "underwater", "mirror_metal", "gem", "frosted_glass",
-          "rough_glass_of_water", "rough_metals", "plastics", "cylinders", "principled"]
+          "rough_glass_of_water", "rough_metals", "plastics", "cylinders", "principled", "bumpmap"]
 RES = 128
 TEST_SPP = 64  # the sample count of crates/scene/tests/mitsuba.rs
 

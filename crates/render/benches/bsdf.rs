@@ -31,11 +31,7 @@ fn inputs() -> Vec<(LocalHit, f32, Vec2, Vec3)> {
             } else {
                 wo.z = -wo.z.abs();
             }
-            let h = LocalHit {
-                wo: wo.normalize(),
-                ng: Vec3::Z,
-                uv: Vec2::ZERO,
-            };
+            let h = LocalHit::flat(wo.normalize(), Vec3::Z, Vec2::ZERO);
             let wi = rng.unit_vector();
             (
                 h,

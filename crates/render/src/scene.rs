@@ -315,6 +315,15 @@ fn validate_roughness(r: &Roughness) -> Result<(), RenderError> {
     Ok(())
 }
 
+/// Whether every value of `t` is finite (any sign).
+fn texture_is_finite(t: &Texture) -> bool {
+    match t {
+        Texture::Constant(c) => c.is_finite(),
+        Texture::Checkerboard { color0, color1, .. } => color0.is_finite() && color1.is_finite(),
+        Texture::Bitmap { image, .. } => image.pixels.iter().all(|p| p.is_finite()),
+    }
+}
+
 fn check_texture(what: &str, t: &Texture) -> Result<(), RenderError> {
     let ok = match t {
         Texture::Constant(c) => c.is_finite() && c.min_element() >= 0.0,
@@ -363,7 +372,9 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
         }
         Bsdf::ThinDielectric(d) => {
             check_ior("int_ior", d.int_ior)?;
-            check_ior("ext_ior", d.ext_ior)
+            check_ior("ext_ior", d.ext_ior)?;
+            check_texture("specular_reflectance", &d.specular_reflectance)?;
+            check_texture("specular_transmittance", &d.specular_transmittance)
         }
         Bsdf::TwoSided(t) => {
             validate_material(&t.front)?;
@@ -406,6 +417,25 @@ fn validate_material(m: &Bsdf) -> Result<(), RenderError> {
         Bsdf::NormalMap(m) => {
             check_texture("normalmap", &m.normalmap)?;
             validate_material(&m.nested)
+        }
+        Bsdf::BumpMap(m) => {
+            if !m.scale.is_finite() {
+                return Err(RenderError::invalid(
+                    "bumpmap scale",
+                    m.scale,
+                    "a finite number",
+                ));
+            }
+            // Heights may be negative: only their variations matter.
+            if texture_is_finite(&m.height) {
+                validate_material(&m.nested)
+            } else {
+                Err(RenderError::invalid(
+                    "bumpmap texture",
+                    "a texture",
+                    "finite values",
+                ))
+            }
         }
         Bsdf::Principled(m) => validate_principled(m),
     }

@@ -63,6 +63,26 @@ impl Texture {
         }
     }
 
+    /// The gradient (∂/∂u, ∂/∂v) of [`Texture::eval_1`] at `uv`, as Mitsuba 3's `eval_1_grad` (what
+    /// `bumpmap` reads): for a bitmap, the derivative of the bilinear interpolation of the four texels'
+    /// float values in pixel coordinates, taken to (u, v) as Mitsuba's `bitmap.cpp` does: multiplied
+    /// by the transpose of `to_uv`'s linear part, then by the resolution per axis (the exact chain rule
+    /// for a square image or a `to_uv` without rotation or shear; Mitsuba's order otherwise). Zero for
+    /// a constant, and for a checkerboard, which is constant but on its edges (Mitsuba 3.9.1 has no
+    /// gradient for a checkerboard: its `bumpmap` stops there with "not implemented").
+    pub fn eval_1_grad(&self, uv: Vec2) -> Vec2 {
+        match self {
+            Texture::Constant(_) | Texture::Checkerboard { .. } => Vec2::ZERO,
+            Texture::Bitmap { image, to_uv } => {
+                let g = bilinear_grad(image, to_uv.transform_point2(uv));
+                let m = to_uv.matrix2;
+                let g = Vec2::new(m.x_axis.dot(g), m.y_axis.dot(g))
+                    * Vec2::new(image.width as f32, image.height as f32);
+                if g.is_finite() { g } else { Vec2::ZERO }
+            }
+        }
+    }
+
     /// The mean over channels and over the texture (Mitsuba's `Texture::mean`, used to weigh lobe
     /// choices): exact for constants and checkerboards (half the area each), the pixel mean for
     /// bitmaps.
@@ -119,6 +139,42 @@ fn bilinear(img: &Image, uv: Vec2) -> Color {
     let bottom = texel(ix, iy + 1) * (1.0 - fx) + texel(ix + 1, iy + 1) * fx;
     let c = top * (1.0 - fy) + bottom * fy;
     if c.is_finite() { c } else { Color::ZERO }
+}
+
+/// A texel's float value, as [`Texture::eval_1`] reads a colour: the value of a grey texel, else its
+/// luminance.
+#[inline]
+fn texel_1(c: Color) -> f32 {
+    if c.x == c.y && c.y == c.z {
+        c.x
+    } else {
+        luminance(c)
+    }
+}
+
+/// The derivative of [`bilinear`]'s float value with respect to the pixel coordinates (x, y), at the
+/// same texels and weights: (1 − fy)(f10 − f00) + fy (f11 − f01) along x, and its mirror along y.
+fn bilinear_grad(img: &Image, uv: Vec2) -> Vec2 {
+    let (w, h) = (img.width as i64, img.height as i64);
+    if w == 0 || h == 0 {
+        return Vec2::ZERO;
+    }
+    let x = uv.x * w as f32 - 0.5;
+    let y = uv.y * h as f32 - 0.5;
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = (x - x0, y - y0);
+    let texel = |ix: i64, iy: i64| {
+        let ix = ix.rem_euclid(w) as usize;
+        let iy = iy.rem_euclid(h) as usize;
+        texel_1(img.pixels[iy * w as usize + ix])
+    };
+    let (ix, iy) = (x0 as i64, y0 as i64);
+    let (f00, f10) = (texel(ix, iy), texel(ix + 1, iy));
+    let (f01, f11) = (texel(ix, iy + 1), texel(ix + 1, iy + 1));
+    Vec2::new(
+        (1.0 - fy) * (f10 - f00) + fy * (f11 - f01),
+        (1.0 - fx) * (f01 - f00) + fx * (f11 - f10),
+    )
 }
 
 impl From<Color> for Texture {

@@ -32,11 +32,7 @@ fn dir(theta_deg: f32, phi: f32) -> Vec3 {
 }
 
 fn hit_at(wo: Vec3, uv: Vec2) -> LocalHit {
-    LocalHit {
-        wo,
-        ng: Vec3::Z,
-        uv,
-    }
+    LocalHit::flat(wo, Vec3::Z, uv)
 }
 
 fn diffuse(c: f32) -> Bsdf {

@@ -42,11 +42,7 @@ fn dir(theta_deg: f64, phi: f64) -> Vec3 {
 
 /// A hit on a flat surface whose geometric normal is the shading normal.
 fn hit(wo: Vec3) -> LocalHit {
-    LocalHit {
-        wo,
-        ng: Vec3::Z,
-        uv: Vec2::new(0.3, 0.7),
-    }
+    LocalHit::flat(wo, Vec3::Z, Vec2::new(0.3, 0.7))
 }
 
 /// (name, distribution, α_u, α_v, sample_visible): rough, near-smooth, anisotropic, and the

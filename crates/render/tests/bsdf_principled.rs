@@ -25,11 +25,7 @@ fn dir(theta_deg: f64, phi: f64) -> Vec3 {
 }
 
 fn hit(wo: Vec3) -> LocalHit {
-    LocalHit {
-        wo,
-        ng: Vec3::Z,
-        uv: Vec2::new(0.3, 0.7),
-    }
+    LocalHit::flat(wo, Vec3::Z, Vec2::new(0.3, 0.7))
 }
 
 fn c(v: f32) -> Texture {

@@ -6,6 +6,7 @@ use snell_render::Color;
 use snell_render::bsdf::{
     Bsdf, BsdfContext, Conductor, Dielectric, LocalHit, MicrofacetType, PLASTIC_EXT_IOR,
     PLASTIC_INT_IOR, Plastic, RoughConductor, RoughDielectric, RoughPlastic, Roughness,
+    ThinDielectric,
 };
 use snell_render::texture::Texture;
 
@@ -36,6 +37,17 @@ fn pairs() -> Vec<(&'static str, Bsdf, Bsdf)> {
         Bsdf::RoughConductor(RoughConductor::new(plain, MicrofacetType::Ggx, r.clone())),
     ));
     for which in [0, 1] {
+        let mut thin = ThinDielectric::new(1.5, 1.0);
+        if which == 0 {
+            thin.specular_reflectance = checker();
+        } else {
+            thin.specular_transmittance = checker();
+        }
+        v.push((
+            "thindielectric",
+            Bsdf::ThinDielectric(thin),
+            Bsdf::ThinDielectric(ThinDielectric::new(1.5, 1.0)),
+        ));
         let mut t = Dielectric::new(1.5, 1.0);
         let mut rt = RoughDielectric::new(1.5, 1.0, MicrofacetType::Ggx, r.clone());
         if which == 0 {
@@ -107,11 +119,7 @@ fn tints_multiply_by_the_texture_at_uv() {
                 Vec3::new(0.3, 0.1, 0.9).normalize(),
                 Vec3::new(-0.5, 0.2, -0.6).normalize(),
             ] {
-                let h = LocalHit {
-                    wo,
-                    ng: Vec3::Z,
-                    uv,
-                };
+                let h = LocalHit::flat(wo, Vec3::Z, uv);
                 for i in 0..64 {
                     let u1 = (i as f32 + 0.5) / 64.0;
                     let u2 = Vec2::new((i as f32 * 0.618) % 1.0, (i as f32 * 0.382 + 0.1) % 1.0);
@@ -156,4 +164,66 @@ fn tints_multiply_by_the_texture_at_uv() {
         }
     }
     assert!(checked > 300, "only {checked} comparisons");
+}
+
+/// `thindielectric`'s tints, as Mitsuba 3.9.1's `thindielectric.cpp` applies them (checked with its
+/// `sample`): each multiplies its branch's weight, and the lobe choice and its pdf stay those of the
+/// untinted pane (R = 2r/(1 + r)); under a context with one lobe the weight is R or 1 − R times the tint.
+#[test]
+fn thindielectric_tints_leave_the_lobe_choice_alone() {
+    use snell_render::bsdf::BsdfFlags;
+    let tr = Color::new(0.9, 0.5, 0.1);
+    let tt = Color::new(0.2, 0.3, 0.4);
+    let mut tinted = ThinDielectric::new(1.5, 1.0);
+    tinted.specular_reflectance = Texture::Constant(tr);
+    tinted.specular_transmittance = Texture::Constant(tt);
+    let (tinted, plain) = (
+        Bsdf::ThinDielectric(tinted),
+        Bsdf::ThinDielectric(ThinDielectric::new(1.5, 1.0)),
+    );
+    let mut seen = [0; 2];
+    for wo in [
+        Vec3::new(0.3, 0.1, 0.9).normalize(),
+        Vec3::new(-0.5, 0.2, -0.6).normalize(),
+        Vec3::new(0.9, 0.0, 0.1).normalize(),
+    ] {
+        let h = LocalHit::flat(wo, Vec3::Z, Vec2::new(0.3, 0.3));
+        // Independent closed form: one face's Fresnel r (unpolarised, exact), then 2r/(1 + r).
+        let ci = f64::from(wo.z.abs());
+        let st = (1.0 - ci * ci).sqrt() / 1.5;
+        let ct = (1.0 - st * st).sqrt();
+        let rs = (ci - 1.5 * ct) / (ci + 1.5 * ct);
+        let rp = (1.5 * ci - ct) / (1.5 * ci + ct);
+        let r = 0.5 * (rs * rs + rp * rp);
+        let big_r = (2.0 * r / (1.0 + r)) as f32;
+        for i in 0..32 {
+            let u1 = (i as f32 + 0.5) / 32.0;
+            let ctx = BsdfContext::default();
+            let a = tinted.sample(&ctx, &h, u1, Vec2::splat(0.5)).unwrap();
+            let b = plain.sample(&ctx, &h, u1, Vec2::splat(0.5)).unwrap();
+            assert_eq!((a.wi, a.pdf, a.lobe), (b.wi, b.pdf, b.lobe), "wo={wo} u1={u1}");
+            let reflected = a.lobe == BsdfFlags::DELTA_REFLECTION;
+            let expected_pdf = if reflected { big_r } else { 1.0 - big_r };
+            assert!((a.pdf - expected_pdf).abs() < 1e-5, "{} vs {expected_pdf}", a.pdf);
+            let tint = if reflected { tr } else { tt };
+            assert!((a.weight - tint).abs().max_element() < 1e-6, "{}", a.weight);
+            seen[usize::from(reflected)] += 1;
+        }
+        for (lobe, tint, p) in [
+            (BsdfFlags::DELTA_REFLECTION, tr, big_r),
+            (BsdfFlags::DELTA_TRANSMISSION, tt, 1.0 - big_r),
+        ] {
+            let s = tinted
+                .sample(&BsdfContext::only(lobe), &h, 0.5, Vec2::splat(0.5))
+                .unwrap();
+            assert_eq!((s.lobe, s.pdf), (lobe, 1.0));
+            assert!(
+                (s.weight - tint * p).abs().max_element() < 1e-5,
+                "{lobe:?}: {} vs {}",
+                s.weight,
+                tint * p
+            );
+        }
+    }
+    assert!(seen[0] > 0 && seen[1] > 0, "both lobes sampled: {seen:?}");
 }

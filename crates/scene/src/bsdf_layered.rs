@@ -1,5 +1,5 @@
-//! The loader's BSDFs made of other BSDFs: `null`, `mask`, `blendbsdf` and `normalmap` (Mitsuba
-//! 3.9's `null.cpp`, `mask.cpp`, `blendbsdf.cpp`, `normalmap.cpp`). A child module of `build` so that it shares the
+//! The loader's BSDFs made of other BSDFs: `null`, `mask`, `blendbsdf`, `normalmap` and `bumpmap`
+//! (Mitsuba 3.9's `null.cpp`, `mask.cpp`, `blendbsdf.cpp`, `normalmap.cpp`, `bumpmap.cpp`). A child module of `build` so that it shares the
 //! builder's helpers.
 
 use super::Builder;
@@ -7,7 +7,7 @@ use crate::error::SceneError;
 use crate::params::Params;
 use crate::xml::Elem;
 use snell_render::Color;
-use snell_render::bsdf::{Blend, Bsdf, Mask, NormalMap};
+use snell_render::bsdf::{Blend, Bsdf, BumpMap, Mask, NormalMap};
 
 impl<'a> Builder<'a> {
     /// The nested `<bsdf>`s of `e`, built, in the file's order.
@@ -89,5 +89,41 @@ impl<'a> Builder<'a> {
             });
         };
         Ok(Bsdf::NormalMap(NormalMap::new(m, normalmap)))
+    }
+}
+
+impl<'a> Builder<'a> {
+    /// `bumpmap`: exactly one nested BSDF and one nested `<texture>` (the height field, any name, read
+    /// as a float texture), and `scale` (1), as Mitsuba's `bumpmap.cpp`.
+    pub(super) fn bumpmap_bsdf(&mut self, e: &'a Elem, p: &Params<'a>) -> Result<Bsdf, SceneError> {
+        let scale = p.float("scale", 1.0)?;
+        let textures: Vec<&'a Elem> = p.objects("texture").iter().map(|o| o.elem).collect();
+        if textures.len() > 1 {
+            return Err(SceneError::Structure {
+                location: textures[1].loc.clone(),
+                message: "bsdf 'bumpmap' takes one nested <texture>".into(),
+            });
+        }
+        let Some(&tex) = textures.first() else {
+            return Err(SceneError::Structure {
+                location: e.loc.clone(),
+                message: "bsdf 'bumpmap' needs a nested <texture> (the height field)".into(),
+            });
+        };
+        let height = self.texture(tex)?;
+        let mut nested = self.nested_bsdfs(p)?;
+        if nested.len() > 1 {
+            return Err(SceneError::Structure {
+                location: nested[1].1.loc.clone(),
+                message: "bsdf 'bumpmap' takes one nested <bsdf>".into(),
+            });
+        }
+        let Some((m, _)) = nested.pop() else {
+            return Err(SceneError::Structure {
+                location: e.loc.clone(),
+                message: "bsdf 'bumpmap' needs a nested <bsdf>".into(),
+            });
+        };
+        Ok(Bsdf::BumpMap(BumpMap::new(m, height, scale)))
     }
 }

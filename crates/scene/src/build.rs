@@ -75,6 +75,7 @@ plugin_enum!(
         Mask = "mask",
         BlendBsdf = "blendbsdf",
         NormalMap = "normalmap",
+        BumpMap = "bumpmap",
         Principled = "principled",
     }
 );
@@ -796,29 +797,17 @@ impl<'a> Builder<'a> {
                 };
                 Bsdf::Dielectric(d)
             }
-            BsdfPlugin::ThinDielectric => {
-                let d = ThinDielectric {
-                    int_ior: ior(&p, "int_ior", "bk7")?,
-                    ext_ior: ior(&p, "ext_ior", "air")?,
-                    fresnel: fresnel(&p)?,
-                };
-                for k in ["specular_reflectance", "specular_transmittance"] {
-                    let c = match k {
-                        "specular_reflectance" => {
-                            p.color("specular_reflectance", Color::ONE, Role::Reflectance)?
-                        }
-                        _ => p.color("specular_transmittance", Color::ONE, Role::Reflectance)?,
-                    };
-                    if c != Color::ONE {
-                        return Err(unsupported(
-                            &p.loc_of(k),
-                            format!("'{k}' other than 1 on thindielectric"),
-                            None,
-                        ));
-                    }
-                }
-                Bsdf::ThinDielectric(d)
-            }
+            BsdfPlugin::ThinDielectric => Bsdf::ThinDielectric(ThinDielectric {
+                int_ior: ior(&p, "int_ior", "bk7")?,
+                ext_ior: ior(&p, "ext_ior", "air")?,
+                fresnel: fresnel(&p)?,
+                specular_reflectance: self.texture_param(&p, "specular_reflectance", Color::ONE)?,
+                specular_transmittance: self.texture_param(
+                    &p,
+                    "specular_transmittance",
+                    Color::ONE,
+                )?,
+            }),
             BsdfPlugin::Conductor => Bsdf::Conductor(self.conductor(&p, e)?),
             BsdfPlugin::RoughConductor => self.rough_conductor(&p, e)?,
             BsdfPlugin::RoughDielectric => self.rough_dielectric(&p)?,
@@ -863,6 +852,7 @@ impl<'a> Builder<'a> {
             BsdfPlugin::Mask => self.mask_bsdf(e, &p)?,
             BsdfPlugin::BlendBsdf => self.blend_bsdf(e, &p)?,
             BsdfPlugin::NormalMap => self.normalmap_bsdf(e, &p)?,
+            BsdfPlugin::BumpMap => self.bumpmap_bsdf(e, &p)?,
             BsdfPlugin::Principled => self.principled(&p)?,
         };
         p.finish(&mut self.warnings)?;

@@ -338,10 +338,9 @@ pub static PLUGINS: &[Plugin] = &[
             ext("fresnel"),
         ],
     ),
-    partly(
+    yes(
         Bsdf,
         "thindielectric",
-        "specular_reflectance and specular_transmittance other than 1",
         &[
             r("int_ior"),
             r("ext_ior"),
@@ -415,7 +414,7 @@ pub static PLUGINS: &[Plugin] = &[
             r("nonlinear"),
         ],
     ),
-    later(Bsdf, "bumpmap", MATERIALS),
+    yes(Bsdf, "bumpmap", &[r("scale")]),
     yes(Bsdf, "normalmap", &[r("normalmap")]),
     yes(Bsdf, "blendbsdf", &[r("weight")]),
     yes(Bsdf, "mask", &[r("opacity")]),

@@ -33,6 +33,7 @@ const SCENES: &[&str] = &[
     "plastics",
     "cylinders",
     "principled",
+    "bumpmap",
 ];
 
 fn root() -> PathBuf {

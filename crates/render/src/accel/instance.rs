@@ -225,6 +225,8 @@ impl Instance {
             ng,
             shading: Frame::from_normal_tangent(n, s),
             uv: h.uv,
+            dp_du: (self.to_world.matrix3 * h.dp_du.as_dvec3()).as_vec3(),
+            dp_dv: (self.to_world.matrix3 * h.dp_dv.as_dvec3()).as_vec3(),
             shape,
             prim,
         })

@@ -1,6 +1,6 @@
 //! BSDFs made of other BSDFs, as Mitsuba 3 defines them: `null` (no scattering: the ray passes on),
 //! `mask` (the nested BSDF with probability `opacity`, else a pass-through) and `blendbsdf` (two BSDFs
-//! mixed by `weight`).
+//! mixed by `weight`); and `normalmap` and `bumpmap`, the nested BSDF in a perturbed frame.
 //!
 //! All three are two-way mixtures f = (1 − w)·f_a + w·f_b, with the null lobe as `f_a` of a mask
 //! (Mitsuba's `mask.cpp` and `blendbsdf.cpp`: `eval` and `pdf` are the weighted sums, `sample` picks a
@@ -308,6 +308,65 @@ impl Perturbed {
     }
 }
 
+impl Perturbed {
+    /// The unperturbed frame.
+    const IDENTITY: Perturbed = Perturbed {
+        s: Vec3::X,
+        t: Vec3::Y,
+        n: Vec3::Z,
+    };
+
+    /// The hit as the nested BSDF sees it in this frame.
+    #[inline]
+    fn hit(&self, h: &LocalHit) -> LocalHit {
+        LocalHit {
+            wo: self.to_local(h.wo),
+            ng: self.to_local(h.ng),
+            uv: h.uv,
+            dp_du: self.to_local(h.dp_du),
+            dp_dv: self.to_local(h.dp_dv),
+        }
+    }
+
+    /// `nested`'s sample in this frame, taken back; `None` where `wi` is on different sides of the
+    /// unperturbed and the perturbed normal.
+    #[inline]
+    fn sample(
+        &self,
+        nested: &Bsdf,
+        ctx: &BsdfContext,
+        h: &LocalHit,
+        u1: f32,
+        u2: Vec2,
+    ) -> Option<BsdfSample> {
+        let mut s = nested.sample(ctx, &self.hit(h), u1, u2)?;
+        let wi = self.to_world(s.wi);
+        if wi.z * s.wi.z <= 0.0 {
+            return None;
+        }
+        s.wi = wi;
+        Some(s)
+    }
+
+    #[inline]
+    fn eval(&self, nested: &Bsdf, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
+        let wp = self.to_local(wi);
+        if wi.z * wp.z <= 0.0 {
+            return Color::ZERO;
+        }
+        nested.eval(ctx, &self.hit(h), wp)
+    }
+
+    #[inline]
+    fn pdf(&self, nested: &Bsdf, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
+        let wp = self.to_local(wi);
+        if wi.z * wp.z <= 0.0 {
+            return 0.0;
+        }
+        nested.pdf(ctx, &self.hit(h), wp)
+    }
+}
+
 impl NormalMap {
     /// `nested` with the normals of `normalmap`.
     pub fn new(nested: Bsdf, normalmap: Texture) -> Self {
@@ -324,25 +383,12 @@ impl NormalMap {
         let n = (2.0 * self.normalmap.eval(uv) - Color::ONE).normalize_or_zero();
         let s = (Vec3::X - n * n.x).normalize_or_zero();
         if n == Vec3::ZERO || s == Vec3::ZERO || !n.is_finite() {
-            return Perturbed {
-                s: Vec3::X,
-                t: Vec3::Y,
-                n: Vec3::Z,
-            };
+            return Perturbed::IDENTITY;
         }
         Perturbed {
             s,
             t: n.cross(s),
             n,
-        }
-    }
-
-    #[inline]
-    fn perturbed_hit(f: &Perturbed, h: &LocalHit) -> LocalHit {
-        LocalHit {
-            wo: f.to_local(h.wo),
-            ng: f.to_local(h.ng),
-            uv: h.uv,
         }
     }
 
@@ -359,35 +405,106 @@ impl NormalMap {
         u1: f32,
         u2: Vec2,
     ) -> Option<BsdfSample> {
-        let f = self.frame(h.uv);
-        let mut s = self
-            .nested
-            .sample(ctx, &Self::perturbed_hit(&f, h), u1, u2)?;
-        let wi = f.to_world(s.wi);
-        if wi.z * s.wi.z <= 0.0 {
-            return None;
-        }
-        s.wi = wi;
-        Some(s)
+        self.frame(h.uv).sample(&self.nested, ctx, h, u1, u2)
     }
 
     #[inline]
     pub(super) fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
-        let f = self.frame(h.uv);
-        let wp = f.to_local(wi);
-        if wi.z * wp.z <= 0.0 {
-            return Color::ZERO;
-        }
-        self.nested.eval(ctx, &Self::perturbed_hit(&f, h), wp)
+        self.frame(h.uv).eval(&self.nested, ctx, h, wi)
     }
 
     #[inline]
     pub(super) fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
-        let f = self.frame(h.uv);
-        let wp = f.to_local(wi);
-        if wi.z * wp.z <= 0.0 {
-            return 0.0;
+        self.frame(h.uv).pdf(&self.nested, ctx, h, wi)
+    }
+}
+
+/// Mitsuba's `bumpmap`: the nested BSDF evaluated in a shading frame tilted by a height field
+/// (Blinn 1978, "Simulation of Wrinkled Surfaces", without the usually negligible term of the
+/// base normal's own derivative, as Mitsuba's `bumpmap.cpp`). With g = `scale` · ∇h, the gradient of
+/// the float texture `height` in (u, v) ([`Texture::eval_1_grad`]), the perturbed tangents are
+/// ∂p/∂u + n (g_u − n·∂p/∂u) and ∂p/∂v + n (g_v − n·∂p/∂v): their components along the shading
+/// normal n replaced by the height's slopes. The perturbed normal is their normalised cross product,
+/// flipped to the geometric normal's side, and its tangent is ∂p/∂u made orthogonal to it
+/// (Gram–Schmidt). Only variations of the height matter: a constant offset changes nothing. As in
+/// Mitsuba (and [`NormalMap`]), a direction on different sides of the unperturbed and the perturbed
+/// normal gives nothing, and the cosine in `eval` is the perturbed one.
+///
+/// Mitsuba 3.9.1 orthogonalises its world-space ∂p/∂u against the perturbed normal already
+/// expressed in the shading frame, which turns the tangent (only an anisotropic nested BSDF can see
+/// it) by an amount depending on the shape's orientation; snell takes ∂p/∂u in the shading frame.
+#[derive(Clone, Debug)]
+pub struct BumpMap {
+    /// The BSDF in the perturbed frame.
+    pub nested: Box<Bsdf>,
+    /// The height field, read as a float texture (a grey texture's value, else its luminance).
+    pub height: Texture,
+    /// The gradient's multiplier (Mitsuba's `scale`, default 1).
+    pub scale: f32,
+}
+
+impl BumpMap {
+    /// `nested` under the height field `height` scaled by `scale`.
+    pub fn new(nested: Bsdf, height: Texture, scale: f32) -> Self {
+        BumpMap {
+            nested: Box::new(nested),
+            height,
+            scale,
         }
-        self.nested.pdf(ctx, &Self::perturbed_hit(&f, h), wp)
+    }
+
+    /// The perturbed shading normal at the hit, in the hit's local shading frame.
+    #[inline]
+    pub fn perturbed_normal(&self, h: &LocalHit) -> Vec3 {
+        self.frame(h).n
+    }
+
+    /// The perturbed frame at the hit, in the local shading frame (where the shading normal is +z,
+    /// so replacing a tangent's component along it is replacing its z); the unperturbed one where
+    /// the tangents are degenerate (parallel, zero or not finite).
+    #[inline]
+    fn frame(&self, h: &LocalHit) -> Perturbed {
+        let g = self.scale * self.height.eval_1_grad(h.uv);
+        let du = Vec3::new(h.dp_du.x, h.dp_du.y, g.x);
+        let dv = Vec3::new(h.dp_dv.x, h.dp_dv.y, g.y);
+        let mut n = du.cross(dv).normalize_or_zero();
+        if n.dot(h.ng) < 0.0 {
+            n = -n;
+        }
+        let s = (h.dp_du - n * n.dot(h.dp_du)).normalize_or_zero();
+        if n == Vec3::ZERO || s == Vec3::ZERO || !n.is_finite() || !s.is_finite() {
+            return Perturbed::IDENTITY;
+        }
+        Perturbed {
+            s,
+            t: n.cross(s),
+            n,
+        }
+    }
+
+    #[inline]
+    pub(super) fn flags(&self) -> BsdfFlags {
+        self.nested.flags()
+    }
+
+    #[inline]
+    pub(super) fn sample(
+        &self,
+        ctx: &BsdfContext,
+        h: &LocalHit,
+        u1: f32,
+        u2: Vec2,
+    ) -> Option<BsdfSample> {
+        self.frame(h).sample(&self.nested, ctx, h, u1, u2)
+    }
+
+    #[inline]
+    pub(super) fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
+        self.frame(h).eval(&self.nested, ctx, h, wi)
+    }
+
+    #[inline]
+    pub(super) fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
+        self.frame(h).pdf(&self.nested, ctx, h, wi)
     }
 }

@@ -35,7 +35,7 @@
 //!
 //! `layered.rs` holds the BSDFs made of others: `null` (the null lobe, [`BsdfFlags::NULL`]),
 //! [`Mask`] (the nested BSDF or the null lobe, by a textured opacity) and [`Blend`] (two BSDFs mixed
-//! by a textured weight).
+//! by a textured weight), and [`NormalMap`] and [`BumpMap`] (the nested BSDF in a perturbed frame).
 //!
 //! Files: `mod.rs` the interface and the [`Bsdf`] enum; one file per BSDF. Must not know: shapes,
 //! lights, integrators, files.
@@ -56,7 +56,7 @@ mod twosided;
 pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
-pub use layered::{Blend, Mask, NormalMap};
+pub use layered::{Blend, BumpMap, Mask, NormalMap};
 pub use microfacet::{MicrofacetDistribution, MicrofacetType, Roughness};
 pub use plastic::{PLASTIC_EXT_IOR, PLASTIC_INT_IOR, Plastic, fresnel_diffuse_reflectance};
 pub use principled::{Principled, principled_eta_from_specular};
@@ -206,6 +206,10 @@ pub struct LocalHit {
     pub ng: Vec3,
     /// Surface parameterisation, for textures.
     pub uv: Vec2,
+    /// ∂p/∂u (unnormalised) in the shading frame, for `bumpmap`.
+    pub dp_du: Vec3,
+    /// ∂p/∂v (unnormalised) in the shading frame, for `bumpmap`.
+    pub dp_dv: Vec3,
 }
 
 impl LocalHit {
@@ -223,18 +227,36 @@ impl LocalHit {
             wo: hit.shading.to_local(-d),
             ng,
             uv: hit.uv,
+            dp_du: hit.shading.to_local(hit.dp_du),
+            dp_dv: hit.shading.to_local(hit.dp_dv),
+        }
+    }
+
+    /// A hit on a flat surface whose shading frame is its parameterisation's (∂p/∂u = x, ∂p/∂v = y),
+    /// with the geometric normal `ng`: what tests and benchmarks build.
+    #[inline]
+    pub fn flat(wo: Vec3, ng: Vec3, uv: Vec2) -> Self {
+        LocalHit {
+            wo,
+            ng,
+            uv,
+            dp_du: Vec3::X,
+            dp_dv: Vec3::Y,
         }
     }
 
     /// The hit as the other side sees it: the surface's outside reversed (the geometric normal
     /// negated), then everything mirrored through the tangent plane (z negated), so a ray that arrived
-    /// on the back arrives on the front. Directions map by the same mirror, `wi ↦ (x, y, −z)`.
+    /// on the back arrives on the front. Directions map by the same mirror, `wi ↦ (x, y, −z)`, and so
+    /// do ∂p/∂u and ∂p/∂v.
     #[inline]
     pub fn flipped(&self) -> Self {
         LocalHit {
             wo: flip_z(self.wo),
             ng: -flip_z(self.ng),
             uv: self.uv,
+            dp_du: flip_z(self.dp_du),
+            dp_dv: flip_z(self.dp_dv),
         }
     }
 
@@ -356,6 +378,8 @@ pub enum Bsdf {
     Blend(Blend),
     /// Mitsuba's `normalmap`: the nested BSDF in a shading frame whose normal comes from a texture.
     NormalMap(NormalMap),
+    /// Mitsuba's `bumpmap`: the nested BSDF in a shading frame tilted by a height texture's gradient.
+    BumpMap(BumpMap),
     /// Mitsuba's `principled`: the Disney BSDF (diffuse, sheen, metallic and dielectric GGX
     /// reflection and transmission, clearcoat), every weight textured.
     Principled(Box<Principled>),
@@ -382,6 +406,7 @@ impl Bsdf {
             Bsdf::Mask(m) => m.flags(),
             Bsdf::Blend(m) => m.flags(),
             Bsdf::NormalMap(m) => m.flags(),
+            Bsdf::BumpMap(m) => m.flags(),
             Bsdf::Principled(m) => m.flags(),
         }
     }
@@ -405,6 +430,7 @@ impl Bsdf {
             Bsdf::Mask(m) => m.sample(ctx, h, u1, u2),
             Bsdf::Blend(m) => m.sample(ctx, h, u1, u2),
             Bsdf::NormalMap(m) => m.sample(ctx, h, u1, u2),
+            Bsdf::BumpMap(m) => m.sample(ctx, h, u1, u2),
             Bsdf::Principled(m) => m.sample(ctx, h, u1, u2),
         }
     }
@@ -424,6 +450,7 @@ impl Bsdf {
             Bsdf::Mask(m) => m.eval(ctx, h, wi),
             Bsdf::Blend(m) => m.eval(ctx, h, wi),
             Bsdf::NormalMap(m) => m.eval(ctx, h, wi),
+            Bsdf::BumpMap(m) => m.eval(ctx, h, wi),
             Bsdf::Principled(m) => m.eval(ctx, h, wi),
         }
     }
@@ -443,6 +470,7 @@ impl Bsdf {
             Bsdf::Mask(m) => m.pdf(ctx, h, wi),
             Bsdf::Blend(m) => m.pdf(ctx, h, wi),
             Bsdf::NormalMap(m) => m.pdf(ctx, h, wi),
+            Bsdf::BumpMap(m) => m.pdf(ctx, h, wi),
             Bsdf::Principled(m) => m.pdf(ctx, h, wi),
         }
     }

@@ -1,8 +1,13 @@
 //! A thin dielectric pane (a window): both faces' reflections and the light bouncing between them are
 //! summed in closed form, and transmission passes straight through (Mitsuba's `thindielectric`).
+//!
+//! The tints `specular_reflectance` and `specular_transmittance` multiply the chosen branch's weight
+//! only: as in Mitsuba's `thindielectric.cpp`, the choice between reflection and transmission (and so
+//! the pdf) uses the untinted reflectance R (checked against Mitsuba 3.9.1's `sample`).
 
 use super::{BsdfContext, BsdfFlags, BsdfSample, DeltaChoice, LocalHit};
 use crate::Color;
+use crate::texture::Texture;
 use glam::Vec3;
 use snell_optics::{FresnelModel, Interface};
 
@@ -15,6 +20,10 @@ pub struct ThinDielectric {
     pub ext_ior: f32,
     /// The Fresnel model of each face.
     pub fresnel: FresnelModel,
+    /// Tint of reflected light (Mitsuba's `specular_reflectance`, default 1; not physical unless 1).
+    pub specular_reflectance: Texture,
+    /// Tint of transmitted light (Mitsuba's `specular_transmittance`, default 1).
+    pub specular_transmittance: Texture,
 }
 
 impl ThinDielectric {
@@ -24,6 +33,8 @@ impl ThinDielectric {
             int_ior,
             ext_ior,
             fresnel: FresnelModel::Exact,
+            specular_reflectance: Texture::Constant(Color::ONE),
+            specular_transmittance: Texture::Constant(Color::ONE),
         }
     }
 
@@ -42,7 +53,7 @@ impl ThinDielectric {
 
     /// Reflection (probability R) or straight transmission (1 − R), chosen with `u1` when the context
     /// allows both; when it allows one, that one with probability 1 and weight R or 1 − R. Either side
-    /// of the pane.
+    /// of the pane. The weight is then multiplied by the branch's tint at the hit's uv.
     #[inline]
     pub(super) fn sample(&self, ctx: &BsdfContext, h: &LocalHit, u1: f32) -> Option<BsdfSample> {
         let c = DeltaChoice::new(ctx, self.reflectance(h.wo.z.abs()), u1)?;
@@ -50,7 +61,7 @@ impl ThinDielectric {
             BsdfSample {
                 // Mirror about the pane's plane (13): the local frame's z is the normal.
                 wi: snell_optics::reflect(-h.wo, Vec3::Z),
-                weight: Color::splat(c.fresnel),
+                weight: self.specular_reflectance.eval(h.uv) * c.fresnel,
                 pdf: c.pdf,
                 lobe: BsdfFlags::DELTA_REFLECTION,
                 eta: 1.0,
@@ -58,7 +69,7 @@ impl ThinDielectric {
         } else {
             BsdfSample {
                 wi: -h.wo, // straight through: the pane's two refractions cancel
-                weight: Color::splat(c.fresnel),
+                weight: self.specular_transmittance.eval(h.uv) * c.fresnel,
                 pdf: c.pdf,
                 lobe: BsdfFlags::DELTA_TRANSMISSION,
                 eta: 1.0,

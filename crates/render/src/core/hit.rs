@@ -27,6 +27,11 @@ pub struct SurfaceHit {
     pub shading: Frame,
     /// Surface parameterisation.
     pub uv: Vec2,
+    /// ∂p/∂u, unnormalised, in world space, as Mitsuba 3 defines it per shape (what `bumpmap` needs):
+    /// from a mesh's UVs, else the first triangle edge; the analytic shapes' own parameterisations.
+    pub dp_du: Vec3,
+    /// ∂p/∂v, unnormalised, in world space (a mesh without UVs: the second triangle edge).
+    pub dp_dv: Vec3,
     /// Index of the shape in the list given to [`crate::accel::Geometry::new`].
     pub shape: u32,
     /// Global primitive id (triangles counted over all shapes in order, analytic shapes one id each).

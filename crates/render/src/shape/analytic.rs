@@ -216,18 +216,38 @@ impl Analytic {
             ng,
             shading: Frame::from_normal_orthogonal_tangent(ng, dpdu),
             uv: h.uv,
+            dp_du: (self.to_world.matrix3 * (h.du_scale * h.dpdu_obj)).as_vec3(),
+            dp_dv: (self.to_world.matrix3 * h.dpdv_obj).as_vec3(),
             shape,
             prim,
         })
     }
 }
 
+/// ∂p/∂v of the unit sphere at unit `p` for v = θ/π: π (z cos φ, z sin φ, −sin θ), as Mitsuba 3's
+/// `sphere`; at the poles (sin θ = 0), where φ is undefined, π (1, 0, 0) as Mitsuba takes.
+#[inline]
+fn sphere_dpdv(p: DVec3) -> DVec3 {
+    let rd = (p.x * p.x + p.y * p.y).sqrt();
+    let v = if rd > 0.0 {
+        DVec3::new(p.z * p.x / rd, p.z * p.y / rd, -rd)
+    } else {
+        DVec3::X
+    };
+    std::f64::consts::PI * v
+}
+
 struct ObjectHit {
     t: f64,
     p_obj: DVec3,
     n_obj: DVec3,
-    /// ∂p/∂u in object space (zero where the parameterisation is singular).
+    /// The direction of ∂p/∂u in object space (zero where the parameterisation is singular): the
+    /// shading frame's tangent.
     dpdu_obj: DVec3,
+    /// ∂p/∂u = `du_scale` · `dpdu_obj` (2π on the sphere and cylinder, where `dpdu_obj` is (−y, x, 0)).
+    du_scale: f64,
+    /// ∂p/∂v in object space, as Mitsuba 3 defines it for the shape.
+    dpdv_obj: DVec3,
     uv: Vec2,
 }
 
@@ -259,16 +279,21 @@ impl Analytic {
                 p_obj: DVec3::ZERO,
                 n_obj: DVec3::ZERO,
                 dpdu_obj: DVec3::ZERO,
+                du_scale: 0.0,
+                dpdv_obj: DVec3::ZERO,
                 uv: Vec2::ZERO,
             });
         }
-        let (uv, dpdu_obj) = if self.kind == AnalyticKind::Rectangle {
+        let (uv, dpdu_obj, du_scale, dpdv_obj) = if self.kind == AnalyticKind::Rectangle {
             if p.x.abs() > 1.0 || p.y.abs() > 1.0 {
                 return None;
             }
+            // u = (x + 1)/2, v = (y + 1)/2.
             (
                 Vec2::new(((p.x + 1.0) * 0.5) as f32, ((p.y + 1.0) * 0.5) as f32),
                 DVec3::X,
+                2.0,
+                DVec3::new(0.0, 2.0, 0.0),
             )
         } else {
             let r2 = p.x * p.x + p.y * p.y;
@@ -279,13 +304,15 @@ impl Analytic {
             if phi < 0.0 {
                 phi += 2.0 * std::f64::consts::PI;
             }
-            // u = r: ∂p/∂u is the radial direction.
+            // u = r: ∂p/∂u is the radial direction; v = φ/2π: ∂p/∂v = 2π (−y, x, 0).
             (
                 Vec2::new(
                     r2.sqrt() as f32,
                     (phi / (2.0 * std::f64::consts::PI)) as f32,
                 ),
                 DVec3::new(phi.cos(), phi.sin(), 0.0),
+                1.0,
+                2.0 * std::f64::consts::PI * DVec3::new(-p.y, p.x, 0.0),
             )
         };
         Some(ObjectHit {
@@ -293,6 +320,8 @@ impl Analytic {
             p_obj: p,
             n_obj: DVec3::Z,
             dpdu_obj,
+            du_scale,
+            dpdv_obj,
             uv,
         })
     }
@@ -304,6 +333,8 @@ impl Analytic {
             p_obj: DVec3::ZERO,
             n_obj: DVec3::ZERO,
             dpdu_obj: DVec3::ZERO,
+            du_scale: 0.0,
+            dpdv_obj: DVec3::ZERO,
             uv: Vec2::ZERO,
         };
         // The sign test is exact in f64; the range test uses the f32 distance that is reported.
@@ -374,8 +405,10 @@ impl Analytic {
                     t,
                     p_obj: p,
                     n_obj: p,
-                    // u = φ/2π: ∂p/∂u ∝ (−y, x, 0), singular at the poles.
+                    // u = φ/2π: ∂p/∂u = 2π (−y, x, 0), singular at the poles.
                     dpdu_obj: DVec3::new(-p.y, p.x, 0.0),
+                    du_scale: 2.0 * std::f64::consts::PI,
+                    dpdv_obj: sphere_dpdv(p),
                     uv: Vec2::new(
                         (phi / (2.0 * std::f64::consts::PI)) as f32,
                         (theta / std::f64::consts::PI) as f32,
@@ -432,8 +465,10 @@ impl Analytic {
                     t,
                     p_obj: p,
                     n_obj: DVec3::new(p.x, p.y, 0.0),
-                    // u = φ/2π: ∂p/∂u ∝ (−y, x, 0); v = z along the axis.
+                    // u = φ/2π: ∂p/∂u = 2π (−y, x, 0); v = z along the axis.
                     dpdu_obj: DVec3::new(-p.y, p.x, 0.0),
+                    du_scale: 2.0 * std::f64::consts::PI,
+                    dpdv_obj: DVec3::Z,
                     uv: Vec2::new((phi / (2.0 * std::f64::consts::PI)) as f32, p.z as f32),
                 })
             }
@@ -485,9 +520,16 @@ impl Analytic {
                     t,
                     p_obj: p,
                     n_obj: n,
+                    // u = (p_i + 1)/2, v = (p_j + 1)/2.
                     dpdu_obj: {
                         let mut e = DVec3::ZERO;
                         e[i] = 1.0;
+                        e
+                    },
+                    du_scale: 2.0,
+                    dpdv_obj: {
+                        let mut e = DVec3::ZERO;
+                        e[j] = 2.0;
                         e
                     },
                     uv: Vec2::new(((p[i] + 1.0) * 0.5) as f32, ((p[j] + 1.0) * 0.5) as f32),

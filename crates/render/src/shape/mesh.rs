@@ -375,19 +375,23 @@ impl MeshData {
         }
         // ∂p/∂u as Mitsuba 3 computes it: the first edge, or solved from the texture coordinates.
         let (dp0, dp1) = (p1 - p0, p2 - p0);
-        let (uv, dpdu) = match &m.uvs {
+        // Without UVs (or with degenerate ones) Mitsuba 3.9.1 reports the two edges as ∂p/∂u, ∂p/∂v.
+        let (uv, dpdu, dpdv) = match &m.uvs {
             Some(uv) => {
                 let [a, bb, c] = idx.map(|v| uv[v as usize]);
                 let (duv0, duv1) = (bb - a, c - a);
                 let det = duv0.x * duv1.y - duv0.y * duv1.x;
-                let dpdu = if det != 0.0 {
-                    (duv1.y * dp0 - duv0.y * dp1) / det
+                let (dpdu, dpdv) = if det != 0.0 {
+                    (
+                        (duv1.y * dp0 - duv0.y * dp1) / det,
+                        (duv0.x * dp1 - duv1.x * dp0) / det,
+                    )
                 } else {
-                    dp0
+                    (dp0, dp1)
                 };
-                (b[0] * a + b[1] * bb + b[2] * c, dpdu)
+                (b[0] * a + b[1] * bb + b[2] * c, dpdu, dpdv)
             }
-            None => (Vec2::new(b[1], b[2]), dp0),
+            None => (Vec2::new(b[1], b[2]), dp0, dp1),
         };
         Some(SurfaceHit {
             t,
@@ -396,6 +400,8 @@ impl MeshData {
             ng,
             shading: Frame::from_normal_tangent(ns, dpdu),
             uv,
+            dp_du: dpdu,
+            dp_dv: dpdv,
             shape,
             prim,
         })

@@ -1,0 +1,104 @@
+//! The loader's `bumpmap` (one nested bsdf, one nested texture under any name, `scale`) and
+//! `thindielectric`'s textured tints: what each builds (read back from the scene at a hit), the
+//! defaults, and the errors with file:line:column.
+
+use glam::Vec3;
+use snell_render::Color;
+use snell_render::bsdf::Bsdf;
+use snell_render::core::Ray;
+use snell_render::texture::Texture;
+use snell_scene::{SceneError, load_str};
+
+const SENSOR: &str = r#"<sensor type="perspective"><float name="fov" value="40"/></sensor>"#;
+
+/// A scene with a sensor on line 2 and a unit sphere at the origin with `bsdf` on line 3.
+fn scene(bsdf: &str) -> String {
+    format!(
+        "<scene version=\"3.0.0\">\n{SENSOR}\n<shape type=\"sphere\">{bsdf}</shape>\n</scene>\n"
+    )
+}
+
+/// The BSDF of the sphere.
+fn load(bsdf: &str) -> Bsdf {
+    let (s, _) = load_str(&scene(bsdf), "t.xml", std::env::temp_dir(), &[]).expect("loads");
+    let hit = s
+        .intersect(&Ray::new(Vec3::new(0.0, 0.0, 5.0), -Vec3::Z), f32::INFINITY)
+        .expect("hits the sphere");
+    s.bsdf(&hit).clone()
+}
+
+fn err(bsdf: &str) -> SceneError {
+    match load_str(&scene(bsdf), "t.xml", std::env::temp_dir(), &[]) {
+        Ok(_) => panic!("expected an error for {bsdf}"),
+        Err(e) => e,
+    }
+}
+
+fn check(e: &SceneError, line: u32, col: u32, parts: &[&str]) {
+    let msg = e.to_string();
+    let loc = e.location();
+    assert_eq!((loc.line, loc.column), (line, col), "location of: {msg}");
+    assert!(msg.starts_with(&format!("t.xml:{line}:{col}: ")), "{msg}");
+    for p in parts {
+        assert!(msg.contains(p), "{msg} lacks {p}");
+    }
+}
+
+#[test]
+fn bumpmap_builds_its_parts() {
+    let Bsdf::BumpMap(b) = load(
+        r#"<bsdf type="bumpmap"><texture type="checkerboard" name="whatever"/><float name="scale" value="0.25"/><bsdf type="roughplastic"/></bsdf>"#,
+    ) else {
+        panic!("not a bumpmap")
+    };
+    assert_eq!(b.scale, 0.25);
+    assert!(matches!(b.height, Texture::Checkerboard { .. }));
+    assert!(matches!(*b.nested, Bsdf::RoughPlastic(_)));
+    // Default scale 1; the texture before or after the bsdf, named or not.
+    let Bsdf::BumpMap(b) = load(
+        r#"<bsdf type="bumpmap"><bsdf type="diffuse"/><texture type="checkerboard"><rgb name="color0" value="0.9"/></texture></bsdf>"#,
+    ) else {
+        panic!("not a bumpmap")
+    };
+    assert_eq!(b.scale, 1.0);
+    assert!(matches!(b.height, Texture::Checkerboard { color0, .. } if color0 == Color::splat(0.9)));
+    assert!(matches!(*b.nested, Bsdf::Diffuse(_)));
+}
+
+#[test]
+fn bumpmap_errors_name_the_place() {
+    // Column 22 is where the sphere's <bsdf> starts on line 3.
+    let e = err(r#"<bsdf type="bumpmap"><bsdf type="diffuse"/></bsdf>"#);
+    check(&e, 3, 22, &["'bumpmap' needs a nested <texture>"]);
+    let e = err(r#"<bsdf type="bumpmap"><texture type="checkerboard"/></bsdf>"#);
+    check(&e, 3, 22, &["'bumpmap' needs a nested <bsdf>"]);
+    let e = err(
+        r#"<bsdf type="bumpmap"><texture type="checkerboard"/><texture type="checkerboard"/><bsdf type="diffuse"/></bsdf>"#,
+    );
+    check(&e, 3, 74, &["one nested <texture>"]);
+    let e = err(
+        r#"<bsdf type="bumpmap"><texture type="checkerboard"/><bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf>"#,
+    );
+    check(&e, 3, 97, &["one nested <bsdf>"]);
+    let e = err(
+        r#"<bsdf type="bumpmap"><texture type="checkerboard"/><float name="scael" value="2"/><bsdf type="diffuse"/></bsdf>"#,
+    );
+    check(&e, 3, 74, &["'scael'", "scale"]);
+}
+
+#[test]
+fn thindielectric_takes_textured_tints() {
+    let Bsdf::ThinDielectric(t) = load(
+        r#"<bsdf type="thindielectric"><texture type="checkerboard" name="specular_reflectance"/><rgb name="specular_transmittance" value="0.2, 0.4, 0.6"/></bsdf>"#,
+    ) else {
+        panic!("not a thindielectric")
+    };
+    assert!(matches!(t.specular_reflectance, Texture::Checkerboard { .. }));
+    assert!(
+        matches!(t.specular_transmittance, Texture::Constant(c) if c == Color::new(0.2, 0.4, 0.6))
+    );
+    let e = err(
+        r#"<bsdf type="thindielectric"><rgb name="specular_transmittance" value="-0.2, 0.4, 0.6"/></bsdf>"#,
+    );
+    check(&e, 3, 22, &["specular_transmittance"]);
+}
