@@ -197,8 +197,10 @@ fn derivatives_are_the_parameterisations() {
                     continue;
                 };
                 let du = h1.uv - h0.uv;
-                // Same face (cuboid), same triangle, and no wrap of u around the seam.
+                // Same face (cuboid), same triangle, no wrap of u around the seam, and away from the
+                // disk's centre, where its radial u turns fast.
                 if h1.prim != h0.prim
+                    || (name == "disk" && h0.uv.x < 0.2)
                     || h1.ng.dot(h0.ng) < 0.999
                     || du.abs().max_element() > 0.05
                 {
@@ -376,11 +378,15 @@ fn perturbed_normal_of_a_ramp_on_a_rectangle_is_the_closed_form() {
         Vec3::new(0.3, -0.2, 0.5),
     );
     for (ku, kv, scale) in [(0.9, -0.4, 1.0), (0.2, 0.7, 2.5), (-1.3, 0.05, 0.4)] {
-        let bump = BumpMap::new(
-            Bsdf::Diffuse(Diffuse::new(Color::splat(0.5))),
-            ramp_height(ku, kv),
-            scale,
-        );
+        // The closed form is the tilted normal itself: no mirroring towards the viewer.
+        let bump = BumpMap {
+            flip_invalid_normals: false,
+            ..BumpMap::new(
+                Bsdf::Diffuse(Diffuse::new(Color::splat(0.5))),
+                ramp_height(ku, kv),
+                scale,
+            )
+        };
         for flip in [false, true] {
             let shape = Shape::rectangle(tw).unwrap().flip_normals(flip);
             let g = Geometry::new(vec![shape]).unwrap();
@@ -462,10 +468,10 @@ fn bumpmap_is_the_nested_bsdf_in_the_perturbed_frame() {
         1.0,
     ));
     let h = LocalHit::flat(Vec3::new(0.2, 0.1, 0.97).normalize(), Vec3::Z, Vec2::new(0.5, 0.5));
-    let n = match &tilted {
-        Bsdf::BumpMap(b) => b.perturbed_normal(&h),
-        _ => unreachable!(),
+    let Bsdf::BumpMap(b) = &tilted else {
+        unreachable!()
     };
+    let n = b.perturbed_normal(&h);
     // h_u = 0.9, h_v = 0.3 on dp_du = x, dp_dv = y: n ∝ (−0.9, −0.3, 1).
     assert_close("tilted normal", n, Vec3::new(-0.9, -0.3, 1.0).normalize(), 1e-5);
     let mut smooth = 0;
@@ -482,13 +488,31 @@ fn bumpmap_is_the_nested_bsdf_in_the_perturbed_frame() {
             "weight·pdf {} vs eval {e}",
             s.weight * s.pdf
         );
-        // Lambert in the tilted frame: f · |cos| with the perturbed cosine.
-        let expected = 0.6 / std::f32::consts::PI * s.wi.dot(n);
+        // Lambert in the tilted frame (f · |cos| with the perturbed cosine) times the terminator
+        // shadowing, α² = min(tan² θ(n′)/8, 1), G = 2 / (1 + √(1 + α² tan² θi)).
+        let tan2 = |v: Vec3| (1.0 - v.z * v.z) / (v.z * v.z);
+        let alpha2 = (tan2(n) / 8.0).min(1.0);
+        let shadow = 2.0 / (1.0 + (1.0 + alpha2 * tan2(s.wi)).sqrt());
+        let expected = 0.6 / std::f32::consts::PI * s.wi.dot(n) * shadow;
         assert!((e.x - expected).abs() < 1e-5, "{} vs {expected}", e.x);
         assert!(s.wi.z > 0.0 && s.wi.dot(n) > 0.0);
         smooth += 1;
     }
     assert!(smooth > 400);
+    // A viewer below the tilted normal (but above the surface) sees it mirrored about +z
+    // (`flip_invalid_normals`), and without the option sees the tilted normal itself.
+    let grazing = LocalHit::flat(Vec3::new(0.95, 0.3, 0.08).normalize(), Vec3::Z, Vec2::new(0.5, 0.5));
+    let Bsdf::BumpMap(b) = &tilted else {
+        unreachable!()
+    };
+    let flipped = b.perturbed_normal(&grazing);
+    assert_close("mirrored normal", flipped, Vec3::new(0.9, 0.3, 1.0).normalize(), 1e-5);
+    let unflipped = BumpMap {
+        flip_invalid_normals: false,
+        ..b.clone()
+    }
+    .perturbed_normal(&grazing);
+    assert_close("unmirrored normal", unflipped, n, 1e-5);
     // Above the surface but below the tilted normal: nothing; below the surface: nothing.
     let below_tilt = Vec3::new(0.9, 0.3, 0.05).normalize();
     assert!(below_tilt.z > 0.0 && below_tilt.dot(n) < 0.0);
@@ -542,7 +566,9 @@ fn mitsuba_config(name: &str, height: &Texture) -> Bsdf {
 /// scaling `to_uv`, uv outside [0, 1] included; and three nested BSDFs (diffuse, isotropic GGX gold,
 /// anisotropic Beckmann copper) over random ∂p/∂u, ∂p/∂v (left-handed ones too, where the perturbed
 /// normal is flipped to the geometric side), tilted geometric normals, and directions on both sides.
-/// Mitsuba stores the 8-bit texture in half precision, hence the tolerance.
+/// The shading frame is the world's axes there, where snell's tangent (∂p/∂u in the shading frame)
+/// and Mitsuba's (its world-space ∂p/∂u) coincide. Mitsuba stores the 8-bit texture in half
+/// precision, hence the tolerance.
 #[test]
 fn eval_pdf_and_gradient_match_mitsuba() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");

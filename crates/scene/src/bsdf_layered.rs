@@ -94,9 +94,12 @@ impl<'a> Builder<'a> {
 
 impl<'a> Builder<'a> {
     /// `bumpmap`: exactly one nested BSDF and one nested `<texture>` (the height field, any name, read
-    /// as a float texture), and `scale` (1), as Mitsuba's `bumpmap.cpp`.
+    /// as a float texture), `scale` (1), `flip_invalid_normals` and `use_shadowing_function` (both
+    /// true), as Mitsuba 3.9's `bumpmap.cpp`.
     pub(super) fn bumpmap_bsdf(&mut self, e: &'a Elem, p: &Params<'a>) -> Result<Bsdf, SceneError> {
         let scale = p.float("scale", 1.0)?;
+        let flip_invalid_normals = p.bool("flip_invalid_normals", true)?;
+        let use_shadowing_function = p.bool("use_shadowing_function", true)?;
         let textures: Vec<&'a Elem> = p.objects("texture").iter().map(|o| o.elem).collect();
         if textures.len() > 1 {
             return Err(SceneError::Structure {
@@ -124,6 +127,10 @@ impl<'a> Builder<'a> {
                 message: "bsdf 'bumpmap' needs a nested <bsdf>".into(),
             });
         };
-        Ok(Bsdf::BumpMap(BumpMap::new(m, height, scale)))
+        Ok(Bsdf::BumpMap(BumpMap {
+            flip_invalid_normals,
+            use_shadowing_function,
+            ..BumpMap::new(m, height, scale)
+        }))
     }
 }

@@ -414,7 +414,15 @@ pub static PLUGINS: &[Plugin] = &[
             r("nonlinear"),
         ],
     ),
-    yes(Bsdf, "bumpmap", &[r("scale")]),
+    yes(
+        Bsdf,
+        "bumpmap",
+        &[
+            r("scale"),
+            r("flip_invalid_normals"),
+            r("use_shadowing_function"),
+        ],
+    ),
     yes(Bsdf, "normalmap", &[r("normalmap")]),
     yes(Bsdf, "blendbsdf", &[r("weight")]),
     yes(Bsdf, "mask", &[r("opacity")]),

@@ -47,11 +47,12 @@ fn check(e: &SceneError, line: u32, col: u32, parts: &[&str]) {
 #[test]
 fn bumpmap_builds_its_parts() {
     let Bsdf::BumpMap(b) = load(
-        r#"<bsdf type="bumpmap"><texture type="checkerboard" name="whatever"/><float name="scale" value="0.25"/><bsdf type="roughplastic"/></bsdf>"#,
+        r#"<bsdf type="bumpmap"><texture type="checkerboard" name="whatever"/><float name="scale" value="0.25"/><boolean name="flip_invalid_normals" value="false"/><bsdf type="roughplastic"/></bsdf>"#,
     ) else {
         panic!("not a bumpmap")
     };
     assert_eq!(b.scale, 0.25);
+    assert!(!b.flip_invalid_normals && b.use_shadowing_function);
     assert!(matches!(b.height, Texture::Checkerboard { .. }));
     assert!(matches!(*b.nested, Bsdf::RoughPlastic(_)));
     // Default scale 1; the texture before or after the bsdf, named or not.
@@ -61,6 +62,7 @@ fn bumpmap_builds_its_parts() {
         panic!("not a bumpmap")
     };
     assert_eq!(b.scale, 1.0);
+    assert!(b.flip_invalid_normals && b.use_shadowing_function);
     assert!(matches!(b.height, Texture::Checkerboard { color0, .. } if color0 == Color::splat(0.9)));
     assert!(matches!(*b.nested, Bsdf::Diffuse(_)));
 }
@@ -75,15 +77,15 @@ fn bumpmap_errors_name_the_place() {
     let e = err(
         r#"<bsdf type="bumpmap"><texture type="checkerboard"/><texture type="checkerboard"/><bsdf type="diffuse"/></bsdf>"#,
     );
-    check(&e, 3, 74, &["one nested <texture>"]);
+    check(&e, 3, 73, &["one nested <texture>"]);
     let e = err(
         r#"<bsdf type="bumpmap"><texture type="checkerboard"/><bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf>"#,
     );
-    check(&e, 3, 97, &["one nested <bsdf>"]);
+    check(&e, 3, 95, &["one nested <bsdf>"]);
     let e = err(
         r#"<bsdf type="bumpmap"><texture type="checkerboard"/><float name="scael" value="2"/><bsdf type="diffuse"/></bsdf>"#,
     );
-    check(&e, 3, 74, &["'scael'", "scale"]);
+    check(&e, 3, 73, &["'scael'", "scale"]);
 }
 
 #[test]
@@ -100,5 +102,5 @@ fn thindielectric_takes_textured_tints() {
     let e = err(
         r#"<bsdf type="thindielectric"><rgb name="specular_transmittance" value="-0.2, 0.4, 0.6"/></bsdf>"#,
     );
-    check(&e, 3, 22, &["specular_transmittance"]);
+    check(&e, 3, 50, &["specular_transmittance", "≥ 0"]);
 }

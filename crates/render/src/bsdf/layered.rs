@@ -419,20 +419,36 @@ impl NormalMap {
     }
 }
 
-/// Mitsuba's `bumpmap`: the nested BSDF evaluated in a shading frame tilted by a height field
-/// (Blinn 1978, "Simulation of Wrinkled Surfaces", without the usually negligible term of the
-/// base normal's own derivative, as Mitsuba's `bumpmap.cpp`). With g = `scale` · ∇h, the gradient of
-/// the float texture `height` in (u, v) ([`Texture::eval_1_grad`]), the perturbed tangents are
-/// ∂p/∂u + n (g_u − n·∂p/∂u) and ∂p/∂v + n (g_v − n·∂p/∂v): their components along the shading
-/// normal n replaced by the height's slopes. The perturbed normal is their normalised cross product,
-/// flipped to the geometric normal's side, and its tangent is ∂p/∂u made orthogonal to it
-/// (Gram–Schmidt). Only variations of the height matter: a constant offset changes nothing. As in
-/// Mitsuba (and [`NormalMap`]), a direction on different sides of the unperturbed and the perturbed
-/// normal gives nothing, and the cosine in `eval` is the perturbed one.
+/// Mitsuba 3.9's `bumpmap`: the nested BSDF evaluated in a shading frame tilted by a height field
+/// (Blinn 1978, "Simulation of Wrinkled Surfaces", without the usually negligible term of the base
+/// normal's own derivative, as Mitsuba's `bumpmap.cpp`), all in the local shading frame:
 ///
-/// Mitsuba 3.9.1 orthogonalises its world-space ∂p/∂u against the perturbed normal already
-/// expressed in the shading frame, which turns the tangent (only an anisotropic nested BSDF can see
-/// it) by an amount depending on the shape's orientation; snell takes ∂p/∂u in the shading frame.
+/// - with g = `scale` · ∇h, the gradient of the float texture `height` in (u, v)
+///   ([`Texture::eval_1_grad`]), the tilted tangents are ∂p/∂u + n (g_u − n·∂p/∂u) and
+///   ∂p/∂v + n (g_v − n·∂p/∂v) (their components along the shading normal n replaced by the
+///   height's slopes), and the tilted normal n′ is their cross product, turned to the geometric
+///   normal's side. Only variations of the height matter: a constant offset changes nothing;
+/// - `flip_invalid_normals` (Mitsuba's default true; Schüssler et al. 2017): where `wo` is on
+///   different sides of n and n′, n′ is mirrored about n (its tangential part negated), so the
+///   viewer always sees the front of the tilted surface;
+/// - the frame's tangent is ∂p/∂u made orthogonal to n′ (Gram–Schmidt). Mitsuba 3.9.1 takes the
+///   world-space ∂p/∂u there against n′ already expressed in the shading frame (checked with its
+///   `eval` under a rotated shading frame), which turns the tangent by an amount that depends on
+///   the shape's orientation; snell takes ∂p/∂u in the shading frame, as the formula means. The two
+///   agree where the shading frame is the world's axes, and only an anisotropic nested BSDF can
+///   see the tangent at all;
+/// - the nested BSDF sees `wo`, `wi` and the geometric normal in that frame, with the geometric
+///   normal taken as n′ itself: Mitsuba's BSDFs decide sides by the (perturbed) shading frame
+///   alone, and so does the nested BSDF here; a direction on different sides of n and n′ gives
+///   nothing (no light leaks through the surface);
+/// - `use_shadowing_function` (default true): eval and the sampled weight are multiplied by the
+///   microfacet-based terminator shadowing of Conty Estevez, Lecocq and Stein, "A Microfacet-Based
+///   Shadowing Function to Solve the Bump Terminator Problem" (Ray Tracing Gems, 2019),
+///   G = 2 / (1 + √(1 + α² tan² θi)) with α² = min(tan² θ(n′)/8, 1), θi the angle of `wi` to n;
+///   the pdf is the nested one's.
+///
+/// Checked against Mitsuba 3.9.1's own eval and pdf at fixed inputs
+/// (`crates/render/tests/bumpmap.rs`).
 #[derive(Clone, Debug)]
 pub struct BumpMap {
     /// The BSDF in the perturbed frame.
@@ -441,15 +457,30 @@ pub struct BumpMap {
     pub height: Texture,
     /// The gradient's multiplier (Mitsuba's `scale`, default 1).
     pub scale: f32,
+    /// Mirror a tilted normal that faces away from `wo` (Mitsuba's `flip_invalid_normals`, default
+    /// true).
+    pub flip_invalid_normals: bool,
+    /// Multiply by the terminator shadowing (Mitsuba's `use_shadowing_function`, default true).
+    pub use_shadowing_function: bool,
+}
+
+/// tan² θ of a unit direction against +z (infinite at grazing).
+#[inline]
+fn tan2_theta(v: Vec3) -> f32 {
+    let c2 = v.z * v.z;
+    (1.0 - c2).max(0.0) / c2
 }
 
 impl BumpMap {
-    /// `nested` under the height field `height` scaled by `scale`.
+    /// `nested` under the height field `height` scaled by `scale`, with Mitsuba's defaults (both
+    /// options on).
     pub fn new(nested: Bsdf, height: Texture, scale: f32) -> Self {
         BumpMap {
             nested: Box::new(nested),
             height,
             scale,
+            flip_invalid_normals: true,
+            use_shadowing_function: true,
         }
     }
 
@@ -460,26 +491,57 @@ impl BumpMap {
     }
 
     /// The perturbed frame at the hit, in the local shading frame (where the shading normal is +z,
-    /// so replacing a tangent's component along it is replacing its z); the unperturbed one where
-    /// the tangents are degenerate (parallel, zero or not finite).
+    /// so replacing a tangent's component along it is replacing its z); +z where the tilted normal
+    /// is degenerate (zero or not finite), as Mitsuba.
     #[inline]
     fn frame(&self, h: &LocalHit) -> Perturbed {
         let g = self.scale * self.height.eval_1_grad(h.uv);
         let du = Vec3::new(h.dp_du.x, h.dp_du.y, g.x);
         let dv = Vec3::new(h.dp_dv.x, h.dp_dv.y, g.y);
-        let mut n = du.cross(dv).normalize_or_zero();
+        let mut n = du.cross(dv);
         if n.dot(h.ng) < 0.0 {
             n = -n;
         }
-        let s = (h.dp_du - n * n.dot(h.dp_du)).normalize_or_zero();
-        if n == Vec3::ZERO || s == Vec3::ZERO || !n.is_finite() || !s.is_finite() {
-            return Perturbed::IDENTITY;
+        if self.flip_invalid_normals && h.wo.z * h.wo.dot(n) <= 0.0 {
+            n = Vec3::new(-n.x, -n.y, n.z);
         }
+        let inv = n.length_squared().sqrt().recip();
+        let n = if inv > 0.0 && inv.is_finite() {
+            n * inv
+        } else {
+            Vec3::Z
+        };
+        // ∂p/∂u, else the shading frame's x, else y, made orthogonal to n′.
+        let s = [h.dp_du, Vec3::X, Vec3::Y]
+            .into_iter()
+            .map(|a| (a - n * n.dot(a)).normalize_or_zero())
+            .find(|s| *s != Vec3::ZERO)
+            .unwrap_or(Vec3::Y);
         Perturbed {
             s,
             t: n.cross(s),
             n,
         }
+    }
+
+    /// The hit as the nested BSDF sees it: everything in the perturbed frame, the geometric normal
+    /// taken as the perturbed one.
+    #[inline]
+    fn nested_hit(f: &Perturbed, h: &LocalHit) -> LocalHit {
+        LocalHit {
+            ng: Vec3::Z,
+            ..f.hit(h)
+        }
+    }
+
+    /// The terminator shadowing for the (unperturbed) direction `wi`, or 1 without it.
+    #[inline]
+    fn shadowing(&self, f: &Perturbed, wi: Vec3) -> f32 {
+        if !self.use_shadowing_function {
+            return 1.0;
+        }
+        let alpha2 = (0.125 * tan2_theta(f.n)).min(1.0);
+        2.0 / (1.0 + (1.0 + alpha2 * tan2_theta(wi)).sqrt())
     }
 
     #[inline]
@@ -495,16 +557,34 @@ impl BumpMap {
         u1: f32,
         u2: Vec2,
     ) -> Option<BsdfSample> {
-        self.frame(h).sample(&self.nested, ctx, h, u1, u2)
+        let f = self.frame(h);
+        let mut s = self.nested.sample(ctx, &Self::nested_hit(&f, h), u1, u2)?;
+        let wi = f.to_world(s.wi);
+        if wi.z * s.wi.z <= 0.0 {
+            return None;
+        }
+        s.wi = wi;
+        s.weight *= self.shadowing(&f, wi);
+        (s.weight.max_element() > 0.0).then_some(s)
     }
 
     #[inline]
     pub(super) fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
-        self.frame(h).eval(&self.nested, ctx, h, wi)
+        let f = self.frame(h);
+        let wp = f.to_local(wi);
+        if wi.z * wp.z <= 0.0 {
+            return Color::ZERO;
+        }
+        self.nested.eval(ctx, &Self::nested_hit(&f, h), wp) * self.shadowing(&f, wi)
     }
 
     #[inline]
     pub(super) fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
-        self.frame(h).pdf(&self.nested, ctx, h, wi)
+        let f = self.frame(h);
+        let wp = f.to_local(wi);
+        if wi.z * wp.z <= 0.0 {
+            return 0.0;
+        }
+        self.nested.pdf(ctx, &Self::nested_hit(&f, h), wp)
     }
 }
