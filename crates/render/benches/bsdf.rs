@@ -1,5 +1,5 @@
 //! Cost of one BSDF sample plus one evaluation (what a path vertex with next-event estimation pays)
-//! for each microfacet BSDF and `principled` against the smooth dielectric.
+//! for each microfacet BSDF, `principled` and `bumpmap` against the smooth dielectric.
 //!
 //! `cargo bench -p snell-render --bench bsdf`. Each iteration runs `sample` and `eval` (plus `pdf`
 //! for the smooth lobes, which MIS needs) on 1024 fixed (wo, u) inputs; the reported time divided
@@ -11,8 +11,9 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Vec2, Vec3};
 use snell_render::Color;
 use snell_render::bsdf::{
-    Bsdf, BsdfContext, Conductor, Dielectric, LocalHit, MicrofacetType, PLASTIC_EXT_IOR,
-    PLASTIC_INT_IOR, Plastic, Principled, RoughConductor, RoughDielectric, RoughPlastic, Roughness,
+    Bsdf, BsdfContext, BumpMap, Conductor, Dielectric, Diffuse, LocalHit, MicrofacetType,
+    PLASTIC_EXT_IOR, PLASTIC_INT_IOR, Plastic, Principled, RoughConductor, RoughDielectric,
+    RoughPlastic, Roughness,
 };
 use snell_render::sampling::Pcg32;
 use snell_render::showcase::{GOLD_ETA, GOLD_K};
@@ -22,6 +23,7 @@ const N: usize = 1024;
 
 fn inputs() -> Vec<(LocalHit, f32, Vec2, Vec3)> {
     let mut rng = Pcg32::new(1, 2);
+    let mut uv_rng = Pcg32::new(3, 4);
     (0..N)
         .map(|_| {
             let mut wo = rng.unit_vector();
@@ -31,7 +33,9 @@ fn inputs() -> Vec<(LocalHit, f32, Vec2, Vec3)> {
             } else {
                 wo.z = -wo.z.abs();
             }
-            let h = LocalHit::flat(wo.normalize(), Vec3::Z, Vec2::ZERO);
+            // uv from a stream of its own, so the other inputs are those of earlier runs.
+            let uv = Vec2::new(uv_rng.next_f32(), uv_rng.next_f32());
+            let h = LocalHit::flat(wo.normalize(), Vec3::Z, uv);
             let wi = rng.unit_vector();
             (
                 h,
@@ -104,7 +108,47 @@ fn bsdfs() -> Vec<(&'static str, Bsdf)> {
             "principled_all_lobes",
             Bsdf::Principled(Box::new(all_lobes())),
         ),
+        ("diffuse", Bsdf::Diffuse(Diffuse::new(Color::splat(0.5)))),
+        (
+            "bumpmap_diffuse",
+            Bsdf::BumpMap(BumpMap::new(
+                Bsdf::Diffuse(Diffuse::new(Color::splat(0.5))),
+                bumps(),
+                0.3,
+            )),
+        ),
+        (
+            "bumpmap_roughconductor_ggx",
+            Bsdf::BumpMap(BumpMap::new(
+                Bsdf::RoughConductor(RoughConductor::new(
+                    Conductor::metal(GOLD_ETA, GOLD_K),
+                    MicrofacetType::Ggx,
+                    Roughness::isotropic(0.3),
+                )),
+                bumps(),
+                0.3,
+            )),
+        ),
     ]
+}
+
+/// A 64 × 48 grey height field of round bumps for the `bumpmap` rows (read at varying uv).
+fn bumps() -> Texture {
+    let (w, h) = (64u32, 48u32);
+    let pixels = (0..w * h)
+        .map(|k| {
+            let (x, y) = ((k % w) as f32 / w as f32, (k / w) as f32 / h as f32);
+            Color::splat(0.5 + 0.4 * (12.0 * x).sin() * (9.0 * y).cos())
+        })
+        .collect();
+    Texture::Bitmap {
+        image: std::sync::Arc::new(snell_render::core::Image {
+            width: w,
+            height: h,
+            pixels,
+        }),
+        to_uv: glam::Affine2::IDENTITY,
+    }
 }
 
 /// A principled BSDF with every lobe on (α = 0.3 for the main lobes, as the others here).

@@ -163,14 +163,15 @@ fn bilinear_grad(img: &Image, uv: Vec2) -> Vec2 {
     let y = uv.y * h as f32 - 0.5;
     let (x0, y0) = (x.floor(), y.floor());
     let (fx, fy) = (x - x0, y - y0);
-    let texel = |ix: i64, iy: i64| {
-        let ix = ix.rem_euclid(w) as usize;
-        let iy = iy.rem_euclid(h) as usize;
-        texel_1(img.pixels[iy * w as usize + ix])
-    };
-    let (ix, iy) = (x0 as i64, y0 as i64);
-    let (f00, f10) = (texel(ix, iy), texel(ix + 1, iy));
-    let (f01, f11) = (texel(ix, iy + 1), texel(ix + 1, iy + 1));
+    // The wrapped indices of the four texels: one remainder per axis, the next index by a compare.
+    let (wu, hu) = (w as usize, h as usize);
+    let ix0 = (x0 as i64).rem_euclid(w) as usize;
+    let iy0 = (y0 as i64).rem_euclid(h) as usize;
+    let ix1 = if ix0 + 1 == wu { 0 } else { ix0 + 1 };
+    let iy1 = if iy0 + 1 == hu { 0 } else { iy0 + 1 };
+    let texel = |ix: usize, iy: usize| texel_1(img.pixels[iy * wu + ix]);
+    let (f00, f10) = (texel(ix0, iy0), texel(ix1, iy0));
+    let (f01, f11) = (texel(ix0, iy1), texel(ix1, iy1));
     Vec2::new(
         (1.0 - fy) * (f10 - f00) + fy * (f11 - f01),
         (1.0 - fx) * (f01 - f00) + fx * (f11 - f10),

@@ -201,10 +201,18 @@ fn thindielectric_tints_leave_the_lobe_choice_alone() {
             let ctx = BsdfContext::default();
             let a = tinted.sample(&ctx, &h, u1, Vec2::splat(0.5)).unwrap();
             let b = plain.sample(&ctx, &h, u1, Vec2::splat(0.5)).unwrap();
-            assert_eq!((a.wi, a.pdf, a.lobe), (b.wi, b.pdf, b.lobe), "wo={wo} u1={u1}");
+            assert_eq!(
+                (a.wi, a.pdf, a.lobe),
+                (b.wi, b.pdf, b.lobe),
+                "wo={wo} u1={u1}"
+            );
             let reflected = a.lobe == BsdfFlags::DELTA_REFLECTION;
             let expected_pdf = if reflected { big_r } else { 1.0 - big_r };
-            assert!((a.pdf - expected_pdf).abs() < 1e-5, "{} vs {expected_pdf}", a.pdf);
+            assert!(
+                (a.pdf - expected_pdf).abs() < 1e-5,
+                "{} vs {expected_pdf}",
+                a.pdf
+            );
             let tint = if reflected { tr } else { tt };
             assert!((a.weight - tint).abs().max_element() < 1e-6, "{}", a.weight);
             seen[usize::from(reflected)] += 1;

@@ -32,7 +32,13 @@ fn assert_close(what: &str, a: Vec3, b: Vec3, rel: f32) {
 /// (Mitsuba's OBJ loader stores v as 1 − v, as snell's does).
 #[test]
 fn derivatives_match_mitsuba_per_shape() {
-    let tri = || vec![Vec3::ZERO, Vec3::new(2.0, 0.3, 0.0), Vec3::new(0.5, 1.7, 0.2)];
+    let tri = || {
+        vec![
+            Vec3::ZERO,
+            Vec3::new(2.0, 0.3, 0.0),
+            Vec3::new(0.5, 1.7, 0.2),
+        ]
+    };
     let uvs = vec![
         Vec2::new(0.1, 0.8),
         Vec2::new(0.9, 0.7),
@@ -163,8 +169,7 @@ fn derivatives_are_the_parameterisations() {
         ("disk", Shape::disk(tw).unwrap()),
         (
             "cylinder",
-            Shape::cylinder(Vec3::new(0.0, 0.0, -0.5), Vec3::new(0.1, 0.0, 1.0), 0.9, tw)
-                .unwrap(),
+            Shape::cylinder(Vec3::new(0.0, 0.0, -0.5), Vec3::new(0.1, 0.0, 1.0), 0.9, tw).unwrap(),
         ),
         ("cuboid", Shape::cuboid(tw).unwrap()),
         ("mesh", Shape::mesh(mesh, tw).unwrap()),
@@ -179,7 +184,13 @@ fn derivatives_are_the_parameterisations() {
                 break;
             }
             let d = rng.unit_vector();
-            let o = centre - 6.0 * d + 0.6 * Vec3::new(rng.next_f32() - 0.5, rng.next_f32() - 0.5, rng.next_f32() - 0.5);
+            let o = centre - 6.0 * d
+                + 0.6
+                    * Vec3::new(
+                        rng.next_f32() - 0.5,
+                        rng.next_f32() - 0.5,
+                        rng.next_f32() - 0.5,
+                    );
             let Some(h0) = g.intersect(&Ray::new(o, d), f32::INFINITY) else {
                 continue;
             };
@@ -189,7 +200,8 @@ fn derivatives_are_the_parameterisations() {
             }
             let (a, b) = (h0.shading.s, h0.shading.t);
             let eps = 2e-3;
-            let near = [o + eps * a, o + eps * b].map(|o1| g.intersect(&Ray::new(o1, d), f32::INFINITY));
+            let near =
+                [o + eps * a, o + eps * b].map(|o1| g.intersect(&Ray::new(o1, d), f32::INFINITY));
             let mut ok = true;
             for h1 in near.iter() {
                 let Some(h1) = h1 else {
@@ -324,7 +336,12 @@ fn texture_gradient_matches_finite_differences() {
             // squares' edges for a checkerboard).
             let reach = 2.0 * step * to_uv.matrix2.abs().mul_vec2(Vec2::ONE).max_element();
             let q = to_uv.transform_point2(uv);
-            let x = q * Vec2::new(w, h) - if matches!(t, Texture::Bitmap { .. }) { 0.5 } else { 0.0 };
+            let x = q * Vec2::new(w, h)
+                - if matches!(t, Texture::Bitmap { .. }) {
+                    0.5
+                } else {
+                    0.0
+                };
             let frac = x - x.floor();
             let margin = reach * w.max(h);
             if frac.min_element() < margin || frac.max_element() > 1.0 - margin {
@@ -355,9 +372,7 @@ fn ramp_height(ku: f32, kv: f32) -> Texture {
         w,
         h,
         move |i, j| {
-            Color::splat(
-                0.3 + ku * (i as f32 + 0.5) / w as f32 + kv * (j as f32 + 0.5) / h as f32,
-            )
+            Color::splat(0.3 + ku * (i as f32 + 0.5) / w as f32 + kv * (j as f32 + 0.5) / h as f32)
         },
         Affine2::IDENTITY,
     )
@@ -467,13 +482,22 @@ fn bumpmap_is_the_nested_bsdf_in_the_perturbed_frame() {
         ramp_height(0.9, 0.3),
         1.0,
     ));
-    let h = LocalHit::flat(Vec3::new(0.2, 0.1, 0.97).normalize(), Vec3::Z, Vec2::new(0.5, 0.5));
+    let h = LocalHit::flat(
+        Vec3::new(0.2, 0.1, 0.97).normalize(),
+        Vec3::Z,
+        Vec2::new(0.5, 0.5),
+    );
     let Bsdf::BumpMap(b) = &tilted else {
         unreachable!()
     };
     let n = b.perturbed_normal(&h);
     // h_u = 0.9, h_v = 0.3 on dp_du = x, dp_dv = y: n ∝ (−0.9, −0.3, 1).
-    assert_close("tilted normal", n, Vec3::new(-0.9, -0.3, 1.0).normalize(), 1e-5);
+    assert_close(
+        "tilted normal",
+        n,
+        Vec3::new(-0.9, -0.3, 1.0).normalize(),
+        1e-5,
+    );
     let mut smooth = 0;
     for _ in 0..500 {
         let (u1, u2) = (rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()));
@@ -482,7 +506,11 @@ fn bumpmap_is_the_nested_bsdf_in_the_perturbed_frame() {
         };
         let e = tilted.eval(&ctx, &h, s.wi);
         let p = tilted.pdf(&ctx, &h, s.wi);
-        assert!((p - s.pdf).abs() <= 1e-4 * p, "pdf {p} vs sampled {}", s.pdf);
+        assert!(
+            (p - s.pdf).abs() <= 1e-4 * p,
+            "pdf {p} vs sampled {}",
+            s.pdf
+        );
         assert!(
             (s.weight * s.pdf - e).abs().max_element() <= 1e-4,
             "weight·pdf {} vs eval {e}",
@@ -501,12 +529,21 @@ fn bumpmap_is_the_nested_bsdf_in_the_perturbed_frame() {
     assert!(smooth > 400);
     // A viewer below the tilted normal (but above the surface) sees it mirrored about +z
     // (`flip_invalid_normals`), and without the option sees the tilted normal itself.
-    let grazing = LocalHit::flat(Vec3::new(0.95, 0.3, 0.08).normalize(), Vec3::Z, Vec2::new(0.5, 0.5));
+    let grazing = LocalHit::flat(
+        Vec3::new(0.95, 0.3, 0.08).normalize(),
+        Vec3::Z,
+        Vec2::new(0.5, 0.5),
+    );
     let Bsdf::BumpMap(b) = &tilted else {
         unreachable!()
     };
     let flipped = b.perturbed_normal(&grazing);
-    assert_close("mirrored normal", flipped, Vec3::new(0.9, 0.3, 1.0).normalize(), 1e-5);
+    assert_close(
+        "mirrored normal",
+        flipped,
+        Vec3::new(0.9, 0.3, 1.0).normalize(),
+        1e-5,
+    );
     let unflipped = BumpMap {
         flip_invalid_normals: false,
         ..b.clone()
@@ -528,10 +565,7 @@ fn mitsuba_config(name: &str, height: &Texture) -> Bsdf {
     use snell_render::bsdf::Conductor;
     let metal = |eta: Color, k: Color| Conductor::metal(eta, k);
     let (scale, nested) = match name {
-        "diffuse" => (
-            0.3,
-            Bsdf::Diffuse(Diffuse::new(Color::new(0.2, 0.5, 0.8))),
-        ),
+        "diffuse" => (0.3, Bsdf::Diffuse(Diffuse::new(Color::new(0.2, 0.5, 0.8)))),
         // Mitsuba 3.9.1's scalar_rgb η, κ of Au and Cu (`crates/scene/src/metals.rs`).
         "gold" => (
             0.15,
@@ -572,14 +606,14 @@ fn mitsuba_config(name: &str, height: &Texture) -> Bsdf {
 #[test]
 fn eval_pdf_and_gradient_match_mitsuba() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let image = snell_render::io::read_image_rgb(&root.join("scenes/textures/bumps.png"), true)
-        .unwrap();
+    let image =
+        snell_render::io::read_image_rgb(&root.join("scenes/textures/bumps.png"), true).unwrap();
     let height = Texture::Bitmap {
         image: Arc::new(image),
         to_uv: Affine2::from_scale(Vec2::new(2.0, 3.0)),
     };
-    let text = std::fs::read_to_string(root.join("tests/references/bumpmap_mitsuba_values.txt"))
-        .unwrap();
+    let text =
+        std::fs::read_to_string(root.join("tests/references/bumpmap_mitsuba_values.txt")).unwrap();
     let ctx = BsdfContext::default();
     let close = |a: f32, b: f32, rel: f32| (a - b).abs() <= rel * a.abs().max(b.abs()) + 1e-5;
     let (mut grads, mut evals, mut nonzero) = (0, 0, 0);
@@ -616,6 +650,14 @@ fn eval_pdf_and_gradient_match_mitsuba() {
             nonzero += 1;
         }
     }
-    assert!(failures.is_empty(), "{} mismatches:\n{}", failures.len(), failures.join("\n"));
-    assert!(grads >= 40 && evals >= 120 && nonzero >= 30, "{grads} {evals} {nonzero}");
+    assert!(
+        failures.is_empty(),
+        "{} mismatches:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    assert!(
+        grads >= 40 && evals >= 120 && nonzero >= 30,
+        "{grads} {evals} {nonzero}"
+    );
 }

@@ -63,7 +63,9 @@ fn bumpmap_builds_its_parts() {
     };
     assert_eq!(b.scale, 1.0);
     assert!(b.flip_invalid_normals && b.use_shadowing_function);
-    assert!(matches!(b.height, Texture::Checkerboard { color0, .. } if color0 == Color::splat(0.9)));
+    assert!(
+        matches!(b.height, Texture::Checkerboard { color0, .. } if color0 == Color::splat(0.9))
+    );
     assert!(matches!(*b.nested, Bsdf::Diffuse(_)));
 }
 
@@ -95,7 +97,10 @@ fn thindielectric_takes_textured_tints() {
     ) else {
         panic!("not a thindielectric")
     };
-    assert!(matches!(t.specular_reflectance, Texture::Checkerboard { .. }));
+    assert!(matches!(
+        t.specular_reflectance,
+        Texture::Checkerboard { .. }
+    ));
     assert!(
         matches!(t.specular_transmittance, Texture::Constant(c) if c == Color::new(0.2, 0.4, 0.6))
     );
