@@ -90,7 +90,7 @@ fn derivatives_match_mitsuba_per_shape() {
             .unwrap(),
             Vec3::new(10.0, 0.5, 0.4),
             Vec3::NEG_X,
-            Vec3::new(-3.14159, 8.88577, 0.0),
+            Vec3::new(-std::f32::consts::PI, 8.88577, 0.0), // Mitsuba printed −3.14159
             Vec3::new(0.0, 0.0, 3.0),
         ),
         (
