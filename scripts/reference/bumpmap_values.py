@@ -5,7 +5,8 @@ tests/references/bumpmap_mitsuba_values.txt.
 The height field is scenes/textures/bumps.png (raw, `to_uv` a scale by (2, 3)). Lines:
 
 - `grad u v gu gv`: the texture's `eval_1_grad` at (u, v);
-- `<config> u v dpdu(3) dpdv(3) n(3) wo(3) wi(3) eval(3) pdf`: the BSDF at a surface interaction
+- `<config> u v dpdu(3) dpdv(3) n(3) wo(3) wi(3) eval(3) pdf`: the BSDF (`twosided`: a twosided
+  around a bumpmap, seen from both sides) at a surface interaction
   whose shading frame is the identity (so world and local coincide), geometric normal n, the given
   ∂p/∂u and ∂p/∂v; `wo` is Mitsuba's `si.wi`, `wi` its `wo`.
 
@@ -25,6 +26,8 @@ CONFIGS = {
     "gold": (0.15, {"type": "roughconductor", "material": "Au", "distribution": "ggx", "alpha": 0.2}),
     "brushed": (0.5, {"type": "roughconductor", "material": "Cu", "distribution": "beckmann",
                       "alpha_u": 0.05, "alpha_v": 0.3}),
+    # twosided around the bumpmap (geometric normal +z, half the directions from the back).
+    "twosided": (0.3, {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.7, 0.4, 0.2]}}),
 }
 
 
@@ -49,7 +52,10 @@ def main():
         g = tex.eval_1_grad(si)
         lines.append(f"grad {u:.9g} {v:.9g} {g[0]:.9g} {g[1]:.9g}")
     for name, (scale, nested) in CONFIGS.items():
-        bsdf = mi.load_dict({"type": "bumpmap", "scale": scale, "tex": texture(), "bsdf": nested})
+        bsdf = {"type": "bumpmap", "scale": scale, "tex": texture(), "bsdf": nested}
+        if name == "twosided":
+            bsdf = {"type": "twosided", "bsdf": bsdf}
+        bsdf = mi.load_dict(bsdf)
         ctx = mi.BSDFContext()
         for i in range(40):
             u, v = rng.uniform(0.0, 1.0, size=2)
@@ -62,6 +68,10 @@ def main():
             wi = unit(rng.normal(size=3))
             if i % 3 != 2:
                 wo[2], wi[2] = abs(wo[2]), abs(wi[2])
+            if name == "twosided":
+                n = np.array([0.0, 0.0, 1.0])
+                side = 1.0 if i % 2 else -1.0
+                wo[2], wi[2] = side * abs(wo[2]), side * abs(wi[2])
             si = mi.SurfaceInteraction3f()
             si.uv = [u, v]
             si.sh_frame = mi.Frame3f([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0])

@@ -589,6 +589,14 @@ fn mitsuba_config(name: &str, height: &Texture) -> Bsdf {
                 Roughness::anisotropic(0.05, 0.3),
             )),
         ),
+        "twosided" => {
+            let bump = BumpMap::new(
+                Bsdf::Diffuse(Diffuse::new(Color::new(0.7, 0.4, 0.2))),
+                height.clone(),
+                0.3,
+            );
+            return Bsdf::TwoSided(snell_render::bsdf::TwoSided::new(Bsdf::BumpMap(bump)));
+        }
         other => panic!("unknown configuration {other}"),
     };
     Bsdf::BumpMap(BumpMap::new(nested, height.clone(), scale))
@@ -597,9 +605,10 @@ fn mitsuba_config(name: &str, height: &Texture) -> Bsdf {
 /// The bitmap gradient and `bumpmap`'s eval and pdf agree with Mitsuba 3.9.1's own at fixed inputs
 /// (`tests/references/bumpmap_mitsuba_values.txt`, written by
 /// `scripts/reference/bumpmap_values.py`): `eval_1_grad` of `scenes/textures/bumps.png` under a
-/// scaling `to_uv`, uv outside [0, 1] included; and three nested BSDFs (diffuse, isotropic GGX gold,
+/// scaling `to_uv`, uv outside [0, 1] included; three nested BSDFs (diffuse, isotropic GGX gold,
 /// anisotropic Beckmann copper) over random ∂p/∂u, ∂p/∂v (left-handed ones too, where the perturbed
-/// normal is flipped to the geometric side), tilted geometric normals, and directions on both sides.
+/// normal is flipped to the geometric side), tilted geometric normals, and directions on both sides;
+/// and a `twosided` around a bumpmap seen from the back (the hit mirrored with its ∂p/∂u, ∂p/∂v).
 /// The shading frame is the world's axes there, where snell's tangent (∂p/∂u in the shading frame)
 /// and Mitsuba's (its world-space ∂p/∂u) coincide. Mitsuba stores the 8-bit texture in half
 /// precision, hence the tolerance.
