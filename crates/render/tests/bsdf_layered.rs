@@ -11,9 +11,9 @@ use chi2::{chi2, u2, weight_mismatch};
 use glam::{Affine2, Affine3A, Quat, Vec2, Vec3};
 use snell_render::Color;
 use snell_render::bsdf::{
-    Blend, Bsdf, BsdfContext, BsdfFlags, Conductor, Diffuse, LocalHit, Mask, MicrofacetType,
-    NormalMap, PLASTIC_EXT_IOR, PLASTIC_INT_IOR, RoughConductor, RoughDielectric, RoughPlastic,
-    Roughness, ThinDielectric, TwoSided,
+    Blend, Bsdf, BsdfContext, BsdfFlags, BumpMap, Conductor, Diffuse, LocalHit, Mask,
+    MicrofacetType, NormalMap, PLASTIC_EXT_IOR, PLASTIC_INT_IOR, RoughConductor, RoughDielectric,
+    RoughPlastic, Roughness, ThinDielectric, TwoSided,
 };
 use snell_render::camera::{Camera, FovAxis};
 use snell_render::film::Filter;
@@ -59,6 +59,25 @@ fn rough_plastic() -> Bsdf {
 
 fn gold() -> Bsdf {
     Bsdf::Conductor(Conductor::metal(GOLD_ETA, GOLD_K))
+}
+
+/// A 6 × 5 grey bitmap whose bilinear interpolation is 0.4 + ku·u + kv·v inside its texel centres.
+fn ramp(ku: f32, kv: f32) -> Texture {
+    let (w, h) = (6u32, 5u32);
+    let pixels = (0..w * h)
+        .map(|k| {
+            let (i, j) = ((k % w) as f32, (k / w) as f32);
+            Color::splat(0.4 + ku * (i + 0.5) / w as f32 + kv * (j + 0.5) / h as f32)
+        })
+        .collect();
+    Texture::Bitmap {
+        image: std::sync::Arc::new(snell_render::core::Image {
+            width: w,
+            height: h,
+            pixels,
+        }),
+        to_uv: Affine2::IDENTITY,
+    }
 }
 
 fn constant(w: f32) -> Texture {
@@ -142,6 +161,25 @@ fn cases() -> Vec<(String, Bsdf, Vec3, Vec2)> {
                     to_uv: Affine2::IDENTITY,
                 },
             )),
+            wo,
+            other,
+        ));
+        // Bump maps: a bitmap height ramp (slopes 0.9 and −0.4 in uv) over rough gold and over a
+        // diffuse surface, terminator shadowing on. The ramp tilts the normal by 44°: at θo = 85°
+        // the view grazes or passes the tilted horizon, where the round trip of the sampled direction
+        // through the tilted frame costs the grazing microfacet weight more than 1e-4, so gold is
+        // tested at the other angles.
+        if theta < 80.0 {
+            v.push((
+                format!("bumpmap(roughgold 0.3, ramp) θo={t}"),
+                Bsdf::BumpMap(BumpMap::new(rough_gold(0.3), ramp(0.9, -0.4), 1.0)),
+                wo,
+                inside,
+            ));
+        }
+        v.push((
+            format!("bumpmap(diffuse, ramp ×2) θo={t}"),
+            Bsdf::BumpMap(BumpMap::new(diffuse(0.6), ramp(0.9, -0.4), 2.0)),
             wo,
             other,
         ));
