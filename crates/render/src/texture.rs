@@ -19,16 +19,69 @@ pub enum Texture {
         /// Transform applied to (u, v) first (Mitsuba's `to_uv`), e.g. a scale for more squares.
         to_uv: Affine2,
     },
-    /// An image, bilinearly filtered and repeated; (0, 0) is the image's top-left corner as in Mitsuba.
+    /// An image (Mitsuba's `bitmap`), bilinearly filtered or nearest, repeated, mirrored or clamped
+    /// outside [0, 1]²; (0, 0) is the image's top-left corner as in Mitsuba.
     Bitmap {
         /// Linear RGB pixels.
         image: Arc<Image>,
         /// Transform applied to (u, v) first.
         to_uv: Affine2,
+        /// How values between texel centres are read (Mitsuba's `filter_type`).
+        filter: BitmapFilter,
+        /// How texel indices outside the image map into it (Mitsuba's `wrap_mode`).
+        wrap: WrapMode,
     },
 }
 
+/// A bitmap's reconstruction between texels (Mitsuba's `filter_type`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum BitmapFilter {
+    /// Bilinear interpolation of the four texels around the point (texel centres at
+    /// half-integers).
+    #[default]
+    Bilinear,
+    /// The texel the point is in.
+    Nearest,
+}
+
+/// Where a texel index outside the image reads (Mitsuba's `wrap_mode`, Dr.Jit's texture wrap).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum WrapMode {
+    /// The image tiles the plane.
+    #[default]
+    Repeat,
+    /// The image and its mirror images alternate: index −1 reads 0, index n reads n − 1.
+    Mirror,
+    /// The nearest edge texel.
+    Clamp,
+}
+
+impl WrapMode {
+    /// Index `i` of an axis of `n` texels mapped into [0, n).
+    #[inline]
+    fn index(self, i: i64, n: i64) -> usize {
+        (match self {
+            WrapMode::Repeat => i.rem_euclid(n),
+            WrapMode::Clamp => i.clamp(0, n - 1),
+            WrapMode::Mirror => {
+                let k = i.rem_euclid(2 * n);
+                if k < n { k } else { 2 * n - 1 - k }
+            }
+        }) as usize
+    }
+}
+
 impl Texture {
+    /// A bitmap with Mitsuba's defaults: bilinear, repeated.
+    pub fn bitmap(image: Arc<Image>, to_uv: Affine2) -> Texture {
+        Texture::Bitmap {
+            image,
+            to_uv,
+            filter: BitmapFilter::Bilinear,
+            wrap: WrapMode::Repeat,
+        }
+    }
+
     /// The texture's value at `uv`.
     #[inline]
     pub fn eval(&self, uv: Vec2) -> Color {
@@ -47,7 +100,18 @@ impl Texture {
                     *color1
                 }
             }
-            Texture::Bitmap { image, to_uv } => bilinear(image, to_uv.transform_point2(uv)),
+            Texture::Bitmap {
+                image,
+                to_uv,
+                filter,
+                wrap,
+            } => {
+                let p = to_uv.transform_point2(uv);
+                match filter {
+                    BitmapFilter::Bilinear => bilinear(image, p, *wrap),
+                    BitmapFilter::Nearest => nearest(image, p, *wrap),
+                }
+            }
         }
     }
 
@@ -73,8 +137,18 @@ impl Texture {
     pub fn eval_1_grad(&self, uv: Vec2) -> Vec2 {
         match self {
             Texture::Constant(_) | Texture::Checkerboard { .. } => Vec2::ZERO,
-            Texture::Bitmap { image, to_uv } => {
-                let g = bilinear_grad(image, to_uv.transform_point2(uv));
+            // Piecewise constant: Mitsuba's gradient is 0.
+            Texture::Bitmap {
+                filter: BitmapFilter::Nearest,
+                ..
+            } => Vec2::ZERO,
+            Texture::Bitmap {
+                image,
+                to_uv,
+                filter: BitmapFilter::Bilinear,
+                wrap,
+            } => {
+                let g = bilinear_grad(image, to_uv.transform_point2(uv), *wrap);
                 let m = to_uv.matrix2;
                 let g = Vec2::new(m.x_axis.dot(g), m.y_axis.dot(g))
                     * Vec2::new(image.width as f32, image.height as f32);
@@ -119,8 +193,8 @@ pub fn luminance(c: Color) -> f32 {
     0.212_671 * c.x + 0.715_160 * c.y + 0.072_169 * c.z
 }
 
-/// Bilinear lookup with wrap-around; texel centres at half-integers.
-fn bilinear(img: &Image, uv: Vec2) -> Color {
+/// Bilinear lookup, indices outside the image mapped by `wrap`; texel centres at half-integers.
+fn bilinear(img: &Image, uv: Vec2, wrap: WrapMode) -> Color {
     let (w, h) = (img.width as i64, img.height as i64);
     if w == 0 || h == 0 {
         return Color::ZERO;
@@ -129,16 +203,25 @@ fn bilinear(img: &Image, uv: Vec2) -> Color {
     let y = uv.y * h as f32 - 0.5;
     let (x0, y0) = (x.floor(), y.floor());
     let (fx, fy) = (x - x0, y - y0);
-    let texel = |ix: i64, iy: i64| {
-        let ix = ix.rem_euclid(w) as usize;
-        let iy = iy.rem_euclid(h) as usize;
-        img.pixels[iy * w as usize + ix]
-    };
+    let texel = |ix: i64, iy: i64| img.pixels[wrap.index(iy, h) * w as usize + wrap.index(ix, w)];
     let (ix, iy) = (x0 as i64, y0 as i64);
     let top = texel(ix, iy) * (1.0 - fx) + texel(ix + 1, iy) * fx;
     let bottom = texel(ix, iy + 1) * (1.0 - fx) + texel(ix + 1, iy + 1) * fx;
     let c = top * (1.0 - fy) + bottom * fy;
     if c.is_finite() { c } else { Color::ZERO }
+}
+
+/// Nearest lookup (Dr.Jit's: the texel containing uv · resolution), indices mapped by `wrap`.
+fn nearest(img: &Image, uv: Vec2, wrap: WrapMode) -> Color {
+    let (w, h) = (img.width as i64, img.height as i64);
+    if w == 0 || h == 0 {
+        return Color::ZERO;
+    }
+    let (x, y) = ((uv.x * w as f32).floor(), (uv.y * h as f32).floor());
+    if !(x.is_finite() && y.is_finite()) {
+        return Color::ZERO;
+    }
+    img.pixels[wrap.index(y as i64, h) * w as usize + wrap.index(x as i64, w)]
 }
 
 /// A texel's float value, as [`Texture::eval_1`] reads a colour: the value of a grey texel, else its
@@ -154,7 +237,7 @@ fn texel_1(c: Color) -> f32 {
 
 /// The derivative of [`bilinear`]'s float value with respect to the pixel coordinates (x, y), at the
 /// same texels and weights: (1 − fy)(f10 − f00) + fy (f11 − f01) along x, and its mirror along y.
-fn bilinear_grad(img: &Image, uv: Vec2) -> Vec2 {
+fn bilinear_grad(img: &Image, uv: Vec2, wrap: WrapMode) -> Vec2 {
     let (w, h) = (img.width as i64, img.height as i64);
     if w == 0 || h == 0 {
         return Vec2::ZERO;
@@ -163,13 +246,10 @@ fn bilinear_grad(img: &Image, uv: Vec2) -> Vec2 {
     let y = uv.y * h as f32 - 0.5;
     let (x0, y0) = (x.floor(), y.floor());
     let (fx, fy) = (x - x0, y - y0);
-    // The wrapped indices of the four texels: one remainder per axis, the next index by a compare.
-    let (wu, hu) = (w as usize, h as usize);
-    let ix0 = (x0 as i64).rem_euclid(w) as usize;
-    let iy0 = (y0 as i64).rem_euclid(h) as usize;
-    let ix1 = if ix0 + 1 == wu { 0 } else { ix0 + 1 };
-    let iy1 = if iy0 + 1 == hu { 0 } else { iy0 + 1 };
-    let texel = |ix: usize, iy: usize| texel_1(img.pixels[iy * wu + ix]);
+    let (ix, iy) = (x0 as i64, y0 as i64);
+    let (ix0, ix1) = (wrap.index(ix, w), wrap.index(ix + 1, w));
+    let (iy0, iy1) = (wrap.index(iy, h), wrap.index(iy + 1, h));
+    let texel = |ix: usize, iy: usize| texel_1(img.pixels[iy * w as usize + ix]);
     let (f00, f10) = (texel(ix0, iy0), texel(ix1, iy0));
     let (f01, f11) = (texel(ix0, iy1), texel(ix1, iy1));
     Vec2::new(

@@ -12,7 +12,7 @@ use snell_render::bsdf::{
 use snell_render::core::{Image, Ray, SurfaceHit};
 use snell_render::sampling::Pcg32;
 use snell_render::shape::{Shape, TriangleMesh};
-use snell_render::texture::Texture;
+use snell_render::texture::{BitmapFilter, Texture, WrapMode};
 use std::sync::Arc;
 
 fn hit(shape: Shape, o: Vec3, d: Vec3) -> SurfaceHit {
@@ -243,14 +243,14 @@ fn bitmap(w: u32, h: u32, f: impl Fn(u32, u32) -> Color, to_uv: Affine2) -> Text
             pixels.push(f(i, j));
         }
     }
-    Texture::Bitmap {
-        image: Arc::new(Image {
+    Texture::bitmap(
+        Arc::new(Image {
             width: w,
             height: h,
             pixels,
         }),
         to_uv,
-    }
+    )
 }
 
 /// The texture's gradient equals central differences of its own `eval_1`, away from the texel-cell
@@ -290,24 +290,55 @@ fn texture_gradient_matches_finite_differences() {
             Texture::Bitmap {
                 image: img(7, 4, rand_img(7, 4, true)),
                 to_uv: Affine2::IDENTITY,
+                filter: snell_render::texture::BitmapFilter::Bilinear,
+                wrap: snell_render::texture::WrapMode::Repeat,
             },
         ),
         (
             "colour 5x9, scaled and shifted",
-            Texture::Bitmap {
-                image: img(5, 9, rand_img(5, 9, false)),
-                to_uv: Affine2::from_scale_angle_translation(
+            Texture::bitmap(
+                img(5, 9, rand_img(5, 9, false)),
+                Affine2::from_scale_angle_translation(
                     Vec2::new(2.0, -1.5),
                     0.0,
                     Vec2::new(0.3, 0.1),
                 ),
-            },
+            ),
         ),
         (
             "grey 6x6, rotated",
             Texture::Bitmap {
                 image: img(6, 6, rand_img(6, 6, true)),
                 to_uv: rot,
+                filter: snell_render::texture::BitmapFilter::Bilinear,
+                wrap: snell_render::texture::WrapMode::Repeat,
+            },
+        ),
+        (
+            "grey 7x4, mirrored",
+            Texture::Bitmap {
+                image: img(7, 4, rand_img(7, 4, true)),
+                to_uv: Affine2::IDENTITY,
+                filter: BitmapFilter::Bilinear,
+                wrap: WrapMode::Mirror,
+            },
+        ),
+        (
+            "colour 5x9, clamped",
+            Texture::Bitmap {
+                image: img(5, 9, rand_img(5, 9, false)),
+                to_uv: Affine2::IDENTITY,
+                filter: BitmapFilter::Bilinear,
+                wrap: WrapMode::Clamp,
+            },
+        ),
+        (
+            "grey 6x6, nearest",
+            Texture::Bitmap {
+                image: img(6, 6, rand_img(6, 6, true)),
+                to_uv: Affine2::IDENTITY,
+                filter: BitmapFilter::Nearest,
+                wrap: WrapMode::Repeat,
             },
         ),
         (
@@ -323,7 +354,9 @@ fn texture_gradient_matches_finite_differences() {
     let mut rng = Pcg32::new(11, 2);
     for (name, t) in &textures {
         let (w, h, to_uv) = match t {
-            Texture::Bitmap { image, to_uv } => (image.width as f32, image.height as f32, *to_uv),
+            Texture::Bitmap { image, to_uv, .. } => {
+                (image.width as f32, image.height as f32, *to_uv)
+            }
             Texture::Checkerboard { to_uv, .. } => (2.0, 2.0, *to_uv),
             Texture::Constant(_) => (1.0, 1.0, Affine2::IDENTITY),
         };
@@ -336,12 +369,15 @@ fn texture_gradient_matches_finite_differences() {
             // squares' edges for a checkerboard).
             let reach = 2.0 * step * to_uv.matrix2.abs().mul_vec2(Vec2::ONE).max_element();
             let q = to_uv.transform_point2(uv);
-            let x = q * Vec2::new(w, h)
-                - if matches!(t, Texture::Bitmap { .. }) {
-                    0.5
-                } else {
-                    0.0
-                };
+            // Bilinear kinks at texel centres, nearest and checkerboard steps at cell edges.
+            let centred = matches!(
+                t,
+                Texture::Bitmap {
+                    filter: BitmapFilter::Bilinear,
+                    ..
+                }
+            );
+            let x = q * Vec2::new(w, h) - if centred { 0.5 } else { 0.0 };
             let frac = x - x.floor();
             let margin = reach * w.max(h);
             if frac.min_element() < margin || frac.max_element() > 1.0 - margin {
@@ -620,6 +656,8 @@ fn eval_pdf_and_gradient_match_mitsuba() {
     let height = Texture::Bitmap {
         image: Arc::new(image),
         to_uv: Affine2::from_scale(Vec2::new(2.0, 3.0)),
+        filter: snell_render::texture::BitmapFilter::Bilinear,
+        wrap: snell_render::texture::WrapMode::Repeat,
     };
     let text =
         std::fs::read_to_string(root.join("tests/references/bumpmap_mitsuba_values.txt")).unwrap();
@@ -668,5 +706,75 @@ fn eval_pdf_and_gradient_match_mitsuba() {
     assert!(
         grads >= 40 && evals >= 120 && nonzero >= 30,
         "{grads} {evals} {nonzero}"
+    );
+}
+
+/// The pixels of `scripts/reference/bitmap_modes_values.py`: channel c of pixel (i, j) is
+/// ((7 i + 3 j + 2 c) mod 11) / 10.
+fn modes_image() -> Arc<Image> {
+    let (w, h) = (5u32, 3u32);
+    let pixels = (0..w * h)
+        .map(|k| {
+            let (i, j) = (k % w, k / w);
+            let c = |c: u32| ((7 * i + 3 * j + 2 * c) % 11) as f32 / 10.0;
+            Color::new(c(0), c(1), c(2))
+        })
+        .collect();
+    Arc::new(Image {
+        width: w,
+        height: h,
+        pixels,
+    })
+}
+
+/// `bitmap`'s `eval` and `eval_1_grad` agree with Mitsuba 3.9.1's under both filters and the three
+/// wrap modes, uv from −1.3 to 2.3 (`tests/references/bitmap_modes_mitsuba_values.txt`, written by
+/// `scripts/reference/bitmap_modes_values.py`; the image is single precision there too).
+#[test]
+fn bitmap_filters_and_wraps_match_mitsuba() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let text =
+        std::fs::read_to_string(root.join("tests/references/bitmap_modes_mitsuba_values.txt"))
+            .unwrap();
+    let image = modes_image();
+    let mut failures = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    for line in text.lines().filter(|l| !l.starts_with('#')) {
+        let f: Vec<&str> = line.split_whitespace().collect();
+        let filter = match f[0] {
+            "bilinear" => BitmapFilter::Bilinear,
+            "nearest" => BitmapFilter::Nearest,
+            other => panic!("filter {other}"),
+        };
+        let wrap = match f[1] {
+            "repeat" => WrapMode::Repeat,
+            "mirror" => WrapMode::Mirror,
+            "clamp" => WrapMode::Clamp,
+            other => panic!("wrap {other}"),
+        };
+        seen.insert((f[0], f[1]));
+        let v: Vec<f32> = f[2..].iter().map(|x| x.parse().unwrap()).collect();
+        let t = Texture::Bitmap {
+            image: image.clone(),
+            to_uv: Affine2::IDENTITY,
+            filter,
+            wrap,
+        };
+        let uv = Vec2::new(v[0], v[1]);
+        let (e, g) = (t.eval(uv), t.eval_1_grad(uv));
+        let want_e = Color::new(v[2], v[3], v[4]);
+        let want_g = Vec2::new(v[5], v[6]);
+        if (e - want_e).abs().max_element() > 1e-5
+            || (g - want_g).abs().max_element() > 1e-4 * (1.0 + want_g.abs().max_element())
+        {
+            failures.push(format!("{line}: snell eval {e} grad {g}"));
+        }
+    }
+    assert_eq!(seen.len(), 6);
+    assert!(
+        failures.is_empty(),
+        "{} mismatches:\n{}",
+        failures.len(),
+        failures.join("\n")
     );
 }

@@ -33,6 +33,8 @@ fn bitmap() -> Texture {
     Texture::Bitmap {
         image: Arc::new(img),
         to_uv: Affine2::IDENTITY,
+        filter: snell_render::texture::BitmapFilter::Bilinear,
+        wrap: snell_render::texture::WrapMode::Repeat,
     }
 }
 

@@ -20,7 +20,7 @@ use snell_render::render::{MAX_SPP, RenderSettings};
 use snell_render::scene::{Scene, SceneBuilder};
 use snell_render::shape::Shape;
 use snell_render::shape::TriangleMesh;
-use snell_render::texture::Texture;
+use snell_render::texture::{BitmapFilter, Texture, WrapMode};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -225,6 +225,43 @@ fn fresnel(p: &Params) -> Result<FresnelModel, SceneError> {
             accepted: FresnelModel::NAMES.iter().map(|s| s.to_string()).collect(),
         }),
     }
+}
+
+/// The bitmap's `filter_type` values, as Mitsuba names them.
+const BITMAP_FILTERS: &[(&str, BitmapFilter)] = &[
+    ("bilinear", BitmapFilter::Bilinear),
+    ("nearest", BitmapFilter::Nearest),
+];
+
+/// The bitmap's `wrap_mode` values.
+const WRAP_MODES: &[(&str, WrapMode)] = &[
+    ("repeat", WrapMode::Repeat),
+    ("mirror", WrapMode::Mirror),
+    ("clamp", WrapMode::Clamp),
+];
+
+/// A string parameter that names one of `values` (`default` when absent).
+fn named<T: Copy>(
+    p: &Params,
+    name: &'static str,
+    values: &[(&str, T)],
+    default: T,
+) -> Result<T, SceneError> {
+    let Some((s, loc)) = p.string_opt(name)? else {
+        return Ok(default);
+    };
+    let names: Vec<&str> = values.iter().map(|(n, _)| *n).collect();
+    values
+        .iter()
+        .find(|(n, _)| *n == s)
+        .map(|(_, v)| *v)
+        .ok_or_else(|| SceneError::Unknown {
+            location: loc,
+            what: format!("{name} of {}", p.plugin),
+            suggestions: suggest(&s, names.iter().copied()),
+            found: s,
+            accepted: names.iter().map(|n| n.to_string()).collect(),
+        })
 }
 
 /// The 2D part of a `to_uv` transform.
@@ -911,26 +948,14 @@ impl<'a> Builder<'a> {
                     .string_opt("filename")?
                     .ok_or_else(|| missing(p, "filename"))?;
                 let raw = p.bool("raw", false)?;
-                if let Some((f, floc)) = p.string_opt("filter_type")?
-                    && f != "bilinear"
-                {
-                    self.warnings.push(Warning {
-                        location: floc,
-                        message: format!("bitmap filter_type '{f}': snell filters bilinearly"),
-                    });
-                }
-                if let Some((w, wloc)) = p.string_opt("wrap_mode")?
-                    && w != "repeat"
-                {
-                    self.warnings.push(Warning {
-                        location: wloc,
-                        message: format!("bitmap wrap_mode '{w}': snell repeats the image"),
-                    });
-                }
+                let filter = named(p, "filter_type", BITMAP_FILTERS, BitmapFilter::Bilinear)?;
+                let wrap = named(p, "wrap_mode", WRAP_MODES, WrapMode::Repeat)?;
                 let image = self.image(&file, raw, &loc, "texture")?;
                 Texture::Bitmap {
                     image,
                     to_uv: to_uv(p)?,
+                    filter,
+                    wrap,
                 }
             }
             other => return Err(internal(e, other)),

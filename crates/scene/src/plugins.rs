@@ -466,7 +466,7 @@ pub static PLUGINS: &[Plugin] = &[
     partly(
         Texture,
         "bitmap",
-        "filter_type other than bilinear and wrap_mode other than repeat (warnings), textured parameters other than a diffuse reflectance",
+        "textured parameters other than a diffuse reflectance",
         &[
             r("filename"),
             r("raw"),

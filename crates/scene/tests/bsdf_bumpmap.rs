@@ -1,6 +1,6 @@
-//! The loader's `bumpmap` (one nested bsdf, one nested texture under any name, `scale`) and
-//! `thindielectric`'s textured tints: what each builds (read back from the scene at a hit), the
-//! defaults, and the errors with file:line:column.
+//! The loader's `bumpmap` (one nested bsdf, one nested texture under any name, `scale`),
+//! `thindielectric`'s textured tints and the bitmap's `filter_type` and `wrap_mode`: what each builds
+//! (read back from the scene at a hit), the defaults, and the errors with file:line:column.
 
 use glam::Vec3;
 use snell_render::Color;
@@ -108,4 +108,51 @@ fn thindielectric_takes_textured_tints() {
         r#"<bsdf type="thindielectric"><rgb name="specular_transmittance" value="-0.2, 0.4, 0.6"/></bsdf>"#,
     );
     check(&e, 3, 50, &["specular_transmittance", "≥ 0"]);
+}
+
+/// A bitmap's `filter_type` and `wrap_mode` (Mitsuba's names) reach the texture; other names are
+/// unknown, with the accepted ones.
+#[test]
+fn bitmap_filter_and_wrap_are_read() {
+    use snell_render::texture::{BitmapFilter, WrapMode};
+    let png = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes/textures/bumps.png")
+        .canonicalize()
+        .unwrap();
+    let bitmap = |extra: &str| {
+        format!(
+            r#"<bsdf type="diffuse"><texture type="bitmap" name="reflectance"><string name="filename" value="{}"/>{extra}</texture></bsdf>"#,
+            png.display()
+        )
+    };
+    for (extra, filter, wrap) in [
+        ("", BitmapFilter::Bilinear, WrapMode::Repeat),
+        (
+            r#"<string name="filter_type" value="nearest"/><string name="wrap_mode" value="mirror"/>"#,
+            BitmapFilter::Nearest,
+            WrapMode::Mirror,
+        ),
+        (
+            r#"<string name="wrap_mode" value="clamp"/>"#,
+            BitmapFilter::Bilinear,
+            WrapMode::Clamp,
+        ),
+    ] {
+        let Bsdf::Diffuse(d) = load(&bitmap(extra)) else {
+            panic!("not a diffuse")
+        };
+        let Texture::Bitmap {
+            filter: f, wrap: w, ..
+        } = d.reflectance
+        else {
+            panic!("not a bitmap")
+        };
+        assert_eq!((f, w), (filter, wrap), "{extra}");
+    }
+    let e = err(&bitmap(r#"<string name="wrap_mode" value="mirrror"/>"#));
+    let msg = e.to_string();
+    assert!(
+        msg.contains("mirrror") && msg.contains("mirror") && msg.contains("clamp"),
+        "{msg}"
+    );
 }

@@ -18,7 +18,7 @@ pub(super) struct TexelSampler {
 
 impl TexelSampler {
     pub(super) fn new(t: &Texture) -> TexelSampler {
-        let Texture::Bitmap { image, to_uv } = t else {
+        let Texture::Bitmap { image, to_uv, .. } = t else {
             return TexelSampler { dist: None };
         };
         if *to_uv != Affine2::IDENTITY || image.width == 0 || image.height == 0 {
