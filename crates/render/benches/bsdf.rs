@@ -141,14 +141,14 @@ fn bumps() -> Texture {
             Color::splat(0.5 + 0.4 * (12.0 * x).sin() * (9.0 * y).cos())
         })
         .collect();
-    Texture::Bitmap {
-        image: std::sync::Arc::new(snell_render::core::Image {
+    Texture::bitmap(
+        std::sync::Arc::new(snell_render::core::Image {
             width: w,
             height: h,
             pixels,
         }),
-        to_uv: glam::Affine2::IDENTITY,
-    }
+        glam::Affine2::IDENTITY,
+    )
 }
 
 /// A principled BSDF with every lobe on (α = 0.3 for the main lobes, as the others here).

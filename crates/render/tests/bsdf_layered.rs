@@ -70,14 +70,14 @@ fn ramp(ku: f32, kv: f32) -> Texture {
             Color::splat(0.4 + ku * (i + 0.5) / w as f32 + kv * (j + 0.5) / h as f32)
         })
         .collect();
-    Texture::Bitmap {
-        image: std::sync::Arc::new(snell_render::core::Image {
+    Texture::bitmap(
+        std::sync::Arc::new(snell_render::core::Image {
             width: w,
             height: h,
             pixels,
         }),
-        to_uv: Affine2::IDENTITY,
-    }
+        Affine2::IDENTITY,
+    )
 }
 
 fn constant(w: f32) -> Texture {
