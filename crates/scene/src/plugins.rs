@@ -339,10 +339,9 @@ pub static PLUGINS: &[Plugin] = &[
             ext("priority"),
         ],
     ),
-    partly(
+    yes(
         Bsdf,
         "thindielectric",
-        "specular_reflectance and specular_transmittance other than 1",
         &[
             r("int_ior"),
             r("ext_ior"),
@@ -417,7 +416,15 @@ pub static PLUGINS: &[Plugin] = &[
             r("nonlinear"),
         ],
     ),
-    later(Bsdf, "bumpmap", MATERIALS),
+    yes(
+        Bsdf,
+        "bumpmap",
+        &[
+            r("scale"),
+            r("flip_invalid_normals"),
+            r("use_shadowing_function"),
+        ],
+    ),
     yes(Bsdf, "normalmap", &[r("normalmap")]),
     yes(Bsdf, "blendbsdf", &[r("weight")]),
     yes(Bsdf, "mask", &[r("opacity")]),
@@ -480,7 +487,7 @@ pub static PLUGINS: &[Plugin] = &[
     partly(
         Texture,
         "bitmap",
-        "filter_type other than bilinear and wrap_mode other than repeat (warnings), textured parameters other than a diffuse reflectance",
+        "textured parameters other than a diffuse reflectance",
         &[
             r("filename"),
             r("raw"),

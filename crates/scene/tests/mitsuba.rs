@@ -41,6 +41,7 @@ const SCENES: &[&str] = &[
     "tinted_glass",
     "blue_pool",
     "murky_water",
+    "bumpmap",
 ];
 /// Scenes snell renders compared with Mitsuba's render of another file: (snell's, Mitsuba's).
 const PAIRS: &[(&str, &str)] = &[("glass_of_water_nested", "glass_of_water_cup")];

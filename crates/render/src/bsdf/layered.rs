@@ -1,6 +1,6 @@
 //! BSDFs made of other BSDFs, as Mitsuba 3 defines them: `null` (no scattering: the ray passes on),
 //! `mask` (the nested BSDF with probability `opacity`, else a pass-through) and `blendbsdf` (two BSDFs
-//! mixed by `weight`).
+//! mixed by `weight`); and `normalmap` and `bumpmap`, the nested BSDF in a perturbed frame.
 //!
 //! All three are two-way mixtures f = (1 − w)·f_a + w·f_b, with the null lobe as `f_a` of a mask
 //! (Mitsuba's `mask.cpp` and `blendbsdf.cpp`: `eval` and `pdf` are the weighted sums, `sample` picks a
@@ -308,6 +308,65 @@ impl Perturbed {
     }
 }
 
+impl Perturbed {
+    /// The unperturbed frame.
+    const IDENTITY: Perturbed = Perturbed {
+        s: Vec3::X,
+        t: Vec3::Y,
+        n: Vec3::Z,
+    };
+
+    /// The hit as the nested BSDF sees it in this frame.
+    #[inline]
+    fn hit(&self, h: &LocalHit) -> LocalHit {
+        LocalHit {
+            wo: self.to_local(h.wo),
+            ng: self.to_local(h.ng),
+            uv: h.uv,
+            dp_du: self.to_local(h.dp_du),
+            dp_dv: self.to_local(h.dp_dv),
+        }
+    }
+
+    /// `nested`'s sample in this frame, taken back; `None` where `wi` is on different sides of the
+    /// unperturbed and the perturbed normal.
+    #[inline]
+    fn sample(
+        &self,
+        nested: &Bsdf,
+        ctx: &BsdfContext,
+        h: &LocalHit,
+        u1: f32,
+        u2: Vec2,
+    ) -> Option<BsdfSample> {
+        let mut s = nested.sample(ctx, &self.hit(h), u1, u2)?;
+        let wi = self.to_world(s.wi);
+        if wi.z * s.wi.z <= 0.0 {
+            return None;
+        }
+        s.wi = wi;
+        Some(s)
+    }
+
+    #[inline]
+    fn eval(&self, nested: &Bsdf, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
+        let wp = self.to_local(wi);
+        if wi.z * wp.z <= 0.0 {
+            return Color::ZERO;
+        }
+        nested.eval(ctx, &self.hit(h), wp)
+    }
+
+    #[inline]
+    fn pdf(&self, nested: &Bsdf, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
+        let wp = self.to_local(wi);
+        if wi.z * wp.z <= 0.0 {
+            return 0.0;
+        }
+        nested.pdf(ctx, &self.hit(h), wp)
+    }
+}
+
 impl NormalMap {
     /// `nested` with the normals of `normalmap`.
     pub fn new(nested: Bsdf, normalmap: Texture) -> Self {
@@ -324,25 +383,12 @@ impl NormalMap {
         let n = (2.0 * self.normalmap.eval(uv) - Color::ONE).normalize_or_zero();
         let s = (Vec3::X - n * n.x).normalize_or_zero();
         if n == Vec3::ZERO || s == Vec3::ZERO || !n.is_finite() {
-            return Perturbed {
-                s: Vec3::X,
-                t: Vec3::Y,
-                n: Vec3::Z,
-            };
+            return Perturbed::IDENTITY;
         }
         Perturbed {
             s,
             t: n.cross(s),
             n,
-        }
-    }
-
-    #[inline]
-    fn perturbed_hit(f: &Perturbed, h: &LocalHit) -> LocalHit {
-        LocalHit {
-            wo: f.to_local(h.wo),
-            ng: f.to_local(h.ng),
-            uv: h.uv,
         }
     }
 
@@ -359,35 +405,186 @@ impl NormalMap {
         u1: f32,
         u2: Vec2,
     ) -> Option<BsdfSample> {
-        let f = self.frame(h.uv);
-        let mut s = self
-            .nested
-            .sample(ctx, &Self::perturbed_hit(&f, h), u1, u2)?;
+        self.frame(h.uv).sample(&self.nested, ctx, h, u1, u2)
+    }
+
+    #[inline]
+    pub(super) fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
+        self.frame(h.uv).eval(&self.nested, ctx, h, wi)
+    }
+
+    #[inline]
+    pub(super) fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
+        self.frame(h.uv).pdf(&self.nested, ctx, h, wi)
+    }
+}
+
+/// Mitsuba 3.9's `bumpmap`: the nested BSDF evaluated in a shading frame tilted by a height field
+/// (Blinn 1978, "Simulation of Wrinkled Surfaces", without the usually negligible term of the base
+/// normal's own derivative, as Mitsuba's `bumpmap.cpp`), all in the local shading frame:
+///
+/// - with g = `scale` · ∇h, the gradient of the float texture `height` in (u, v)
+///   ([`Texture::eval_1_grad`]), the tilted tangents are ∂p/∂u + n (g_u − n·∂p/∂u) and
+///   ∂p/∂v + n (g_v − n·∂p/∂v) (their components along the shading normal n replaced by the
+///   height's slopes), and the tilted normal n′ is their cross product, turned to the geometric
+///   normal's side. Only variations of the height matter: a constant offset changes nothing;
+/// - `flip_invalid_normals` (Mitsuba's default true; Schüssler et al. 2017): where `wo` is on
+///   different sides of n and n′, n′ is mirrored about n (its tangential part negated), so the
+///   viewer always sees the front of the tilted surface;
+/// - the frame's tangent is ∂p/∂u made orthogonal to n′ (Gram–Schmidt). Mitsuba 3.9.1 takes the
+///   world-space ∂p/∂u there against n′ already expressed in the shading frame (checked with its
+///   `eval` under a rotated shading frame), which turns the tangent by an amount that depends on
+///   the shape's orientation; snell takes ∂p/∂u in the shading frame, as the formula means. The two
+///   agree where the shading frame is the world's axes, and only an anisotropic nested BSDF can
+///   see the tangent at all;
+/// - the nested BSDF sees `wo`, `wi` and the geometric normal in that frame, with the geometric
+///   normal taken as n′ itself: Mitsuba's BSDFs decide sides by the (perturbed) shading frame
+///   alone, and so does the nested BSDF here; a direction on different sides of n and n′ gives
+///   nothing (no light leaks through the surface);
+/// - `use_shadowing_function` (default true): eval and the sampled weight are multiplied by the
+///   microfacet-based terminator shadowing of Conty Estevez, Lecocq and Stein, "A Microfacet-Based
+///   Shadowing Function to Solve the Bump Terminator Problem" (Ray Tracing Gems, 2019),
+///   G = 2 / (1 + √(1 + α² tan² θi)) with α² = min(tan² θ(n′)/8, 1), θi the angle of `wi` to n;
+///   the pdf is the nested one's.
+///
+/// Checked against Mitsuba 3.9.1's own eval and pdf at fixed inputs
+/// (`crates/render/tests/bumpmap.rs`).
+#[derive(Clone, Debug)]
+pub struct BumpMap {
+    /// The BSDF in the perturbed frame.
+    pub nested: Box<Bsdf>,
+    /// The height field, read as a float texture (a grey texture's value, else its luminance).
+    pub height: Texture,
+    /// The gradient's multiplier (Mitsuba's `scale`, default 1).
+    pub scale: f32,
+    /// Mirror a tilted normal that faces away from `wo` (Mitsuba's `flip_invalid_normals`, default
+    /// true).
+    pub flip_invalid_normals: bool,
+    /// Multiply by the terminator shadowing (Mitsuba's `use_shadowing_function`, default true).
+    pub use_shadowing_function: bool,
+}
+
+/// tan² θ of a unit direction against +z (infinite at grazing).
+#[inline]
+fn tan2_theta(v: Vec3) -> f32 {
+    let c2 = v.z * v.z;
+    (1.0 - c2).max(0.0) / c2
+}
+
+impl BumpMap {
+    /// `nested` under the height field `height` scaled by `scale`, with Mitsuba's defaults (both
+    /// options on).
+    pub fn new(nested: Bsdf, height: Texture, scale: f32) -> Self {
+        BumpMap {
+            nested: Box::new(nested),
+            height,
+            scale,
+            flip_invalid_normals: true,
+            use_shadowing_function: true,
+        }
+    }
+
+    /// The perturbed shading normal at the hit, in the hit's local shading frame.
+    #[inline]
+    pub fn perturbed_normal(&self, h: &LocalHit) -> Vec3 {
+        self.frame(h).n
+    }
+
+    /// The perturbed frame at the hit, in the local shading frame (where the shading normal is +z,
+    /// so replacing a tangent's component along it is replacing its z); +z where the tilted normal
+    /// is degenerate (zero or not finite), as Mitsuba.
+    #[inline]
+    fn frame(&self, h: &LocalHit) -> Perturbed {
+        let g = self.scale * self.height.eval_1_grad(h.uv);
+        let du = Vec3::new(h.dp_du.x, h.dp_du.y, g.x);
+        let dv = Vec3::new(h.dp_dv.x, h.dp_dv.y, g.y);
+        let mut n = du.cross(dv);
+        if n.dot(h.ng) < 0.0 {
+            n = -n;
+        }
+        if self.flip_invalid_normals && h.wo.z * h.wo.dot(n) <= 0.0 {
+            n = Vec3::new(-n.x, -n.y, n.z);
+        }
+        let inv = n.length_squared().sqrt().recip();
+        let n = if inv > 0.0 && inv.is_finite() {
+            n * inv
+        } else {
+            Vec3::Z
+        };
+        // ∂p/∂u, else the shading frame's x, else y, made orthogonal to n′.
+        let s = [h.dp_du, Vec3::X, Vec3::Y]
+            .into_iter()
+            .map(|a| (a - n * n.dot(a)).normalize_or_zero())
+            .find(|s| *s != Vec3::ZERO)
+            .unwrap_or(Vec3::Y);
+        Perturbed {
+            s,
+            t: n.cross(s),
+            n,
+        }
+    }
+
+    /// The hit as the nested BSDF sees it: everything in the perturbed frame, the geometric normal
+    /// taken as the perturbed one.
+    #[inline]
+    fn nested_hit(f: &Perturbed, h: &LocalHit) -> LocalHit {
+        LocalHit {
+            ng: Vec3::Z,
+            ..f.hit(h)
+        }
+    }
+
+    /// The terminator shadowing for the (unperturbed) direction `wi`, or 1 without it.
+    #[inline]
+    fn shadowing(&self, f: &Perturbed, wi: Vec3) -> f32 {
+        if !self.use_shadowing_function {
+            return 1.0;
+        }
+        let alpha2 = (0.125 * tan2_theta(f.n)).min(1.0);
+        2.0 / (1.0 + (1.0 + alpha2 * tan2_theta(wi)).sqrt())
+    }
+
+    #[inline]
+    pub(super) fn flags(&self) -> BsdfFlags {
+        self.nested.flags()
+    }
+
+    #[inline]
+    pub(super) fn sample(
+        &self,
+        ctx: &BsdfContext,
+        h: &LocalHit,
+        u1: f32,
+        u2: Vec2,
+    ) -> Option<BsdfSample> {
+        let f = self.frame(h);
+        let mut s = self.nested.sample(ctx, &Self::nested_hit(&f, h), u1, u2)?;
         let wi = f.to_world(s.wi);
         if wi.z * s.wi.z <= 0.0 {
             return None;
         }
         s.wi = wi;
-        Some(s)
+        s.weight *= self.shadowing(&f, wi);
+        (s.weight.max_element() > 0.0).then_some(s)
     }
 
     #[inline]
     pub(super) fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
-        let f = self.frame(h.uv);
+        let f = self.frame(h);
         let wp = f.to_local(wi);
         if wi.z * wp.z <= 0.0 {
             return Color::ZERO;
         }
-        self.nested.eval(ctx, &Self::perturbed_hit(&f, h), wp)
+        self.nested.eval(ctx, &Self::nested_hit(&f, h), wp) * self.shadowing(&f, wi)
     }
 
     #[inline]
     pub(super) fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
-        let f = self.frame(h.uv);
+        let f = self.frame(h);
         let wp = f.to_local(wi);
         if wi.z * wp.z <= 0.0 {
             return 0.0;
         }
-        self.nested.pdf(ctx, &Self::perturbed_hit(&f, h), wp)
+        self.nested.pdf(ctx, &Self::nested_hit(&f, h), wp)
     }
 }
