@@ -43,6 +43,11 @@
 //! (`scripts/reference/checkerboard_values.py`); snell's `Texture::eval_1` now does the same, and
 //! the scene agrees (−0.10% at 1024 spp in both renderers).
 //!
+//! `water_spheres_medium_envmap` (48 × 48, whole film; two water spheres holding a scattering
+//! medium, `volpath` under an envmap; reference 4096 spp) and `sss_bunny_roughglass` (the
+//! matpreview window; a rough-glass bunny full of a dense forward-scattering medium whose
+//! `sample_emitters` is false; reference 1024 spp) are rendered with `volpath` by both renderers.
+//!
 //! `blendbsdf_gold_roughplastic` loads and has references (`real_blendbsdf_gold_roughplastic_*`,
 //! the matpreview window) but is not compared: snell's mean is +10.5% (worst channel) above
 //! Mitsuba's at 64 spp, RMSE ratio 4.6. Diagnosed (2026-12-15, edited copies, the window at 256 spp
