@@ -72,7 +72,7 @@ def render(
     the pixel means as a float32 array of shape (height, width, 3), linear RGB, row 0 at the top.
 
     ``spp`` (default: the scene's), ``seed``: the same seed gives the same bits on any number of threads
-    or machines. ``integrator``: ``"path"``, ``"direct"``, ``"whitted"`` or ``"ptracer"`` (default: the scene's); ``max_depth``:
+    or machines. ``integrator``: ``"path"``, ``"direct"``, ``"whitted"``, ``"ptracer"`` or ``"volpath"`` (default: the scene's); ``max_depth``:
     Mitsuba's convention (−1 unbounded). ``threads``: worker threads (default: all cores).
     ``crop``: the half-open window ``(x0, y0, x1, y1)``; the array is then of the crop's size.
     ``samples``: the half-open range ``(start, stop)`` of sample indices of the ``spp``-sample estimator.

@@ -45,7 +45,7 @@ impl PyScene {
     fn spp(&self) -> u32 {
         self.scene.settings.spp
     }
-    /// The scene's integrator: `"path"`, `"direct"`, `"whitted"` or `"ptracer"`.
+    /// The scene's integrator: `"path"`, `"direct"`, `"whitted"`, `"ptracer"` or `"volpath"`.
     #[getter]
     fn integrator(&self) -> &'static str {
         self.scene.integrator.name()

@@ -29,6 +29,8 @@ pub enum IntegratorName {
     Direct,
     /// Particle (light) tracing, Mitsuba's `ptracer`: light paths splatted onto the film.
     Ptracer,
+    /// Path tracing with participating media, Mitsuba's `volpath`.
+    Volpath,
 }
 
 /// Arguments of `snell render`.
@@ -300,6 +302,7 @@ pub fn run(args: &RenderArgs) -> Result<Option<u8>> {
             IntegratorName::Path => IntegratorKind::Path,
             IntegratorName::Direct => IntegratorKind::Direct,
             IntegratorName::Ptracer => IntegratorKind::PTracer,
+            IntegratorName::Volpath => IntegratorKind::VolPath,
         }),
         max_depth: args.max_depth,
         // A time limit without --spp takes as many samples as fit.
