@@ -304,10 +304,12 @@ fn mixtures_are_the_weighted_sums() {
     let mut rng = Pcg32::new(5, 5);
     for _ in 0..2000 {
         let uv = u2(&mut rng);
+        // A checkerboard read as a float (the weight) has its colours the other way round from the
+        // colour lookup, as Mitsuba 3.9.1's `eval_1`: color1 (0.7) on the squares of color0.
         let w = if (uv.x < 0.5) == (uv.y < 0.5) {
-            0.2
-        } else {
             0.7
+        } else {
+            0.2
         };
         let wo = rng.unit_vector();
         let wi = rng.unit_vector();
@@ -586,14 +588,19 @@ fn null_follows_mitsubas_path_integrator() {
 }
 
 /// A normal map over a diffuse surface: ρ/π · (wi · n′) where wi is above both the shading normal and
-/// n′ = normalize(2c − 1) and wo above the geometric surface, else 0; the flat map (0.5, 0.5, 1) is the nested BSDF itself.
+/// n′ = normalize(2c − 1) and wo above n′, else 0 (Mitsuba's flip and shadowing off); the flat map (0.5, 0.5, 1) is the nested BSDF itself.
 #[test]
 fn normalmap_closed_forms() {
     let ctx = BsdfContext::default();
     let c = Color::new(0.65, 0.35, 0.8);
     let np = (2.0 * c - Color::ONE).normalize();
     let rho = Color::new(0.6, 0.3, 0.25);
-    let nm = Bsdf::NormalMap(NormalMap::new(diffuse(0.6), Texture::Constant(c)));
+    // Mitsuba's flip and terminator shadowing off: the bare closed form (they are checked against
+    // Mitsuba's own values in `bumpmap.rs`).
+    let mut bare = NormalMap::new(diffuse(0.6), Texture::Constant(c));
+    bare.flip_invalid_normals = false;
+    bare.use_shadowing_function = false;
+    let nm = Bsdf::NormalMap(bare);
     let flat = Bsdf::NormalMap(NormalMap::new(
         rough_gold(0.2),
         Texture::Constant(Color::new(0.5, 0.5, 1.0)),
@@ -605,9 +612,8 @@ fn normalmap_closed_forms() {
         let wo = rng.unit_vector();
         let wi = rng.unit_vector();
         let h = hit_at(wo, Vec2::new(0.3, 0.3));
-        // snell's diffuse takes the side of `wo` from the geometric normal (here the unperturbed +z);
-        // Mitsuba's from the (perturbed) shading normal.
-        let want = if wi.z > 0.0 && wi.dot(np) > 0.0 && wo.z > 0.0 {
+        // The nested BSDF decides sides by the perturbed normal alone, as Mitsuba's BSDFs do.
+        let want = if wi.z > 0.0 && wi.dot(np) > 0.0 && wo.dot(np) > 0.0 {
             rho * (wi.dot(np) / std::f32::consts::PI)
         } else {
             Color::ZERO

@@ -778,3 +778,81 @@ fn bitmap_filters_and_wraps_match_mitsuba() {
         failures.join("\n")
     );
 }
+
+/// `normalmap`'s eval and pdf agree with Mitsuba 3.9.1's own at fixed inputs
+/// (`tests/references/normalmap_mitsuba_values.txt`, written by
+/// `scripts/reference/normalmap_values.py`): two constant tangent-space normals over a diffuse and a
+/// GGX gold BSDF, with `flip_invalid_normals` and `use_shadowing_function` on (Mitsuba's defaults)
+/// and off, random directions above the surface (some below the tilted normal), in the frame where
+/// ∂p/∂u is +x (snell's and Mitsuba's tangents coincide).
+#[test]
+fn normalmap_matches_mitsuba() {
+    use snell_render::bsdf::{Conductor, NormalMap};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let text = std::fs::read_to_string(root.join("tests/references/normalmap_mitsuba_values.txt"))
+        .unwrap();
+    let ctx = BsdfContext::default();
+    let close = |a: f32, b: f32| (a - b).abs() <= 1e-4 * a.abs().max(b.abs()) + 1e-6;
+    let (mut n, mut nonzero, mut differ) = (0, 0, 0);
+    let mut failures = Vec::new();
+    for line in text.lines().filter(|l| !l.starts_with('#')) {
+        let f: Vec<&str> = line.split_whitespace().collect();
+        let v: Vec<f32> = f[3..].iter().map(|x| x.parse().unwrap()).collect();
+        let nested = match f[0] {
+            "diffuse" => Bsdf::Diffuse(Diffuse::new(Color::splat(0.5))),
+            // Mitsuba 3.9.1's scalar_rgb η, κ of Au (`crates/scene/src/metals.rs`).
+            "gold" => Bsdf::RoughConductor(RoughConductor::new(
+                Conductor::metal(
+                    Color::new(0.143036, 0.375307, 1.44205),
+                    Color::new(3.983, 2.38556, 1.60336),
+                ),
+                MicrofacetType::Ggx,
+                Roughness::isotropic(0.3),
+            )),
+            other => panic!("unknown nested {other}"),
+        };
+        let mut nm = NormalMap::new(nested, Texture::Constant(Color::new(v[0], v[1], v[2])));
+        nm.flip_invalid_normals = f[1] == "1";
+        nm.use_shadowing_function = f[2] == "1";
+        let bsdf = Bsdf::NormalMap(nm);
+        let v3 = |k: usize| Vec3::new(v[k], v[k + 1], v[k + 2]);
+        let h = LocalHit {
+            wo: v3(3),
+            ng: Vec3::Z,
+            uv: Vec2::new(0.3, 0.3),
+            dp_du: Vec3::X,
+            dp_dv: Vec3::Y,
+        };
+        let wi = v3(6);
+        let want = Color::new(v[9], v[10], v[11]);
+        let got = bsdf.eval(&ctx, &h, wi);
+        let pdf = bsdf.pdf(&ctx, &h, wi);
+        if !(0..3).all(|c| close(got[c], want[c])) || !close(pdf, v[12]) {
+            failures.push(format!("{line}: snell eval {got} pdf {pdf}"));
+        }
+        n += 1;
+        if want.max_element() > 0.0 {
+            nonzero += 1;
+        }
+        // The options matter at these inputs: the same input with both off gives another value.
+        let mut off = NormalMap::new(
+            Bsdf::Diffuse(Diffuse::new(Color::splat(0.5))),
+            Texture::Constant(Color::new(v[0], v[1], v[2])),
+        );
+        off.flip_invalid_normals = false;
+        off.use_shadowing_function = false;
+        if f[0] == "diffuse" && f[1] == "1" && Bsdf::NormalMap(off).eval(&ctx, &h, wi) != got {
+            differ += 1;
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} mismatches:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    assert!(
+        n >= 64 && nonzero >= 30 && differ >= 5,
+        "{n} {nonzero} {differ}"
+    );
+}

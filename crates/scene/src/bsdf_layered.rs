@@ -65,7 +65,8 @@ impl<'a> Builder<'a> {
 
 impl<'a> Builder<'a> {
     /// `normalmap`: one nested BSDF and the required `normalmap` texture (tangent-space normals
-    /// encoded as (n + 1) / 2; Mitsuba's documentation asks for a bitmap with `raw` set).
+    /// encoded as (n + 1) / 2; Mitsuba's documentation asks for a bitmap with `raw` set),
+    /// `flip_invalid_normals` and `use_shadowing_function` (both true), as Mitsuba 3.9.1.
     pub(super) fn normalmap_bsdf(
         &mut self,
         e: &'a Elem,
@@ -88,7 +89,10 @@ impl<'a> Builder<'a> {
                 message: "bsdf 'normalmap' needs a nested <bsdf>".into(),
             });
         };
-        Ok(Bsdf::NormalMap(NormalMap::new(m, normalmap)))
+        let mut nm = NormalMap::new(m, normalmap);
+        nm.flip_invalid_normals = p.bool("flip_invalid_normals", true)?;
+        nm.use_shadowing_function = p.bool("use_shadowing_function", true)?;
+        Ok(Bsdf::NormalMap(nm))
     }
 }
 

@@ -425,7 +425,15 @@ pub static PLUGINS: &[Plugin] = &[
             r("use_shadowing_function"),
         ],
     ),
-    yes(Bsdf, "normalmap", &[r("normalmap")]),
+    yes(
+        Bsdf,
+        "normalmap",
+        &[
+            r("normalmap"),
+            r("flip_invalid_normals"),
+            r("use_shadowing_function"),
+        ],
+    ),
     yes(Bsdf, "blendbsdf", &[r("weight")]),
     yes(Bsdf, "mask", &[r("opacity")]),
     yes(Bsdf, "null", &[]),

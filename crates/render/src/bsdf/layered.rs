@@ -274,19 +274,26 @@ fn scaled(mut s: BsdfSample, w: f32) -> Option<BsdfSample> {
     (s.weight.max_element() > 0.0).then_some(s)
 }
 
-/// Mitsuba's `normalmap`: the nested BSDF evaluated in a shading frame whose normal is read from a
-/// texture in tangent space, n′ = normalize(2·c − 1) with c the texture's RGB at the hit (x along the
-/// shading frame's `s`, ∂p/∂u, z along its normal), and whose tangent is `s` made orthogonal to n′
-/// (Gram–Schmidt, as Mitsuba's `normalmap.cpp` does with ∂p/∂u; snell's `s` is ∂p/∂u already made
-/// orthogonal to the unperturbed normal). As in Mitsuba, a direction `wi` on different sides of the
-/// unperturbed and the perturbed normal gives nothing (no light leaks through the surface), and the
-/// cosine in `eval` is the perturbed one.
+/// Mitsuba 3.9's `normalmap`: the nested BSDF evaluated in a shading frame whose normal is read from
+/// a texture in tangent space, n′ = normalize(2·c − 1) with c the texture's RGB at the hit (x along
+/// the shading frame's `s`, ∂p/∂u, z along its normal), and whose tangent is `s` made orthogonal to
+/// n′ (Gram–Schmidt). As in Mitsuba 3.9.1, `flip_invalid_normals` and `use_shadowing_function` (both
+/// default true) act as in [`BumpMap`]: n′ is mirrored about the normal where `wo` is on different
+/// sides of the two, and eval and the sampled weight carry the terminator shadowing; the nested BSDF
+/// decides sides by n′ alone, a direction `wi` on different sides of the unperturbed and the
+/// perturbed normal gives nothing (no light leaks through the surface), and the cosine in `eval` is
+/// the perturbed one. Checked against Mitsuba 3.9.1's own eval and pdf
+/// (`scripts/reference/normalmap_values.py`, `crates/render/tests/bumpmap.rs`).
 #[derive(Clone, Debug)]
 pub struct NormalMap {
     /// The BSDF in the perturbed frame.
     pub nested: Box<Bsdf>,
     /// Tangent-space normals, encoded as (n + 1) / 2 (a `raw` bitmap).
     pub normalmap: Texture,
+    /// Mirror a normal that faces away from `wo` (Mitsuba's `flip_invalid_normals`, default true).
+    pub flip_invalid_normals: bool,
+    /// Multiply by the terminator shadowing (Mitsuba's `use_shadowing_function`, default true).
+    pub use_shadowing_function: bool,
 }
 
 /// An orthonormal frame in the local shading frame: the perturbed one of a normal map.
@@ -327,69 +334,28 @@ impl Perturbed {
             dp_dv: self.to_local(h.dp_dv),
         }
     }
-
-    /// `nested`'s sample in this frame, taken back; `None` where `wi` is on different sides of the
-    /// unperturbed and the perturbed normal.
-    #[inline]
-    fn sample(
-        &self,
-        nested: &Bsdf,
-        ctx: &BsdfContext,
-        h: &LocalHit,
-        u1: f32,
-        u2: Vec2,
-    ) -> Option<BsdfSample> {
-        let mut s = nested.sample(ctx, &self.hit(h), u1, u2)?;
-        let wi = self.to_world(s.wi);
-        if wi.z * s.wi.z <= 0.0 {
-            return None;
-        }
-        s.wi = wi;
-        Some(s)
-    }
-
-    #[inline]
-    fn eval(&self, nested: &Bsdf, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
-        let wp = self.to_local(wi);
-        if wi.z * wp.z <= 0.0 {
-            return Color::ZERO;
-        }
-        nested.eval(ctx, &self.hit(h), wp)
-    }
-
-    #[inline]
-    fn pdf(&self, nested: &Bsdf, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
-        let wp = self.to_local(wi);
-        if wi.z * wp.z <= 0.0 {
-            return 0.0;
-        }
-        nested.pdf(ctx, &self.hit(h), wp)
-    }
 }
 
 impl NormalMap {
-    /// `nested` with the normals of `normalmap`.
+    /// `nested` with the normals of `normalmap`, with Mitsuba's defaults (both options on).
     pub fn new(nested: Bsdf, normalmap: Texture) -> Self {
         NormalMap {
             nested: Box::new(nested),
             normalmap,
+            flip_invalid_normals: true,
+            use_shadowing_function: true,
         }
     }
 
-    /// The perturbed frame at `uv`; the unperturbed one where the texture's normal is degenerate
-    /// (zero, not finite, or along the tangent).
+    /// The perturbed frame at the hit; the unperturbed one where the texture's normal is degenerate
+    /// (zero or not finite).
     #[inline]
-    fn frame(&self, uv: Vec2) -> Perturbed {
-        let n = (2.0 * self.normalmap.eval(uv) - Color::ONE).normalize_or_zero();
-        let s = (Vec3::X - n * n.x).normalize_or_zero();
-        if n == Vec3::ZERO || s == Vec3::ZERO || !n.is_finite() {
+    fn frame(&self, h: &LocalHit) -> Perturbed {
+        let n = 2.0 * self.normalmap.eval(h.uv) - Color::ONE;
+        if n.length_squared() == 0.0 || !n.is_finite() {
             return Perturbed::IDENTITY;
         }
-        Perturbed {
-            s,
-            t: n.cross(s),
-            n,
-        }
+        tilted(n, h, self.flip_invalid_normals)
     }
 
     #[inline]
@@ -405,18 +371,124 @@ impl NormalMap {
         u1: f32,
         u2: Vec2,
     ) -> Option<BsdfSample> {
-        self.frame(h.uv).sample(&self.nested, ctx, h, u1, u2)
+        let f = self.frame(h);
+        perturbed_sample(
+            &f,
+            &self.nested,
+            ctx,
+            h,
+            u1,
+            u2,
+            self.use_shadowing_function,
+        )
     }
 
     #[inline]
     pub(super) fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
-        self.frame(h.uv).eval(&self.nested, ctx, h, wi)
+        let f = self.frame(h);
+        perturbed_eval(&f, &self.nested, ctx, h, wi, self.use_shadowing_function)
     }
 
     #[inline]
     pub(super) fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
-        self.frame(h.uv).pdf(&self.nested, ctx, h, wi)
+        perturbed_pdf(&self.frame(h), &self.nested, ctx, h, wi)
     }
+}
+
+/// The frame of a tilted normal `n` (not necessarily unit; in the local shading frame) at the hit,
+/// as Mitsuba's `bumpmap` and `normalmap` make it: turned to the geometric normal's side, mirrored
+/// about the shading normal where `wo` is on different sides of the two (`flip`), normalised (+z where
+/// degenerate), its tangent ∂p/∂u (else x, else y) made orthogonal to it.
+#[inline]
+fn tilted(mut n: Vec3, h: &LocalHit, flip: bool) -> Perturbed {
+    if n.dot(h.ng) < 0.0 {
+        n = -n;
+    }
+    if flip && h.wo.z * h.wo.dot(n) <= 0.0 {
+        n = Vec3::new(-n.x, -n.y, n.z);
+    }
+    let inv = n.length_squared().sqrt().recip();
+    let n = if inv > 0.0 && inv.is_finite() {
+        n * inv
+    } else {
+        Vec3::Z
+    };
+    let s = [h.dp_du, Vec3::X, Vec3::Y]
+        .into_iter()
+        .map(|a| (a - n * n.dot(a)).normalize_or_zero())
+        .find(|s| *s != Vec3::ZERO)
+        .unwrap_or(Vec3::Y);
+    Perturbed {
+        s,
+        t: n.cross(s),
+        n,
+    }
+}
+
+/// The hit as a nested BSDF sees it in a tilted frame: the geometric normal taken as the tilted one
+/// (Mitsuba's BSDFs decide sides by the shading frame alone).
+#[inline]
+fn tilted_hit(f: &Perturbed, h: &LocalHit) -> LocalHit {
+    LocalHit {
+        ng: Vec3::Z,
+        ..f.hit(h)
+    }
+}
+
+/// The terminator shadowing of Conty Estevez et al. 2019 for the (unperturbed) direction `wi` under
+/// the tilted normal `f.n`, or 1 when `on` is false.
+#[inline]
+fn terminator(f: &Perturbed, wi: Vec3, on: bool) -> f32 {
+    if !on {
+        return 1.0;
+    }
+    let alpha2 = (0.125 * tan2_theta(f.n)).min(1.0);
+    2.0 / (1.0 + (1.0 + alpha2 * tan2_theta(wi)).sqrt())
+}
+
+#[inline]
+fn perturbed_sample(
+    f: &Perturbed,
+    nested: &Bsdf,
+    ctx: &BsdfContext,
+    h: &LocalHit,
+    u1: f32,
+    u2: Vec2,
+    shadowing: bool,
+) -> Option<BsdfSample> {
+    let mut s = nested.sample(ctx, &tilted_hit(f, h), u1, u2)?;
+    let wi = f.to_world(s.wi);
+    if wi.z * s.wi.z <= 0.0 {
+        return None;
+    }
+    s.wi = wi;
+    s.weight *= terminator(f, wi, shadowing);
+    (s.weight.max_element() > 0.0).then_some(s)
+}
+
+#[inline]
+fn perturbed_eval(
+    f: &Perturbed,
+    nested: &Bsdf,
+    ctx: &BsdfContext,
+    h: &LocalHit,
+    wi: Vec3,
+    shadowing: bool,
+) -> Color {
+    let wp = f.to_local(wi);
+    if wi.z * wp.z <= 0.0 {
+        return Color::ZERO;
+    }
+    nested.eval(ctx, &tilted_hit(f, h), wp) * terminator(f, wi, shadowing)
+}
+
+#[inline]
+fn perturbed_pdf(f: &Perturbed, nested: &Bsdf, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
+    let wp = f.to_local(wi);
+    if wi.z * wp.z <= 0.0 {
+        return 0.0;
+    }
+    nested.pdf(ctx, &tilted_hit(f, h), wp)
 }
 
 /// Mitsuba 3.9's `bumpmap`: the nested BSDF evaluated in a shading frame tilted by a height field
@@ -498,50 +570,7 @@ impl BumpMap {
         let g = self.scale * self.height.eval_1_grad(h.uv);
         let du = Vec3::new(h.dp_du.x, h.dp_du.y, g.x);
         let dv = Vec3::new(h.dp_dv.x, h.dp_dv.y, g.y);
-        let mut n = du.cross(dv);
-        if n.dot(h.ng) < 0.0 {
-            n = -n;
-        }
-        if self.flip_invalid_normals && h.wo.z * h.wo.dot(n) <= 0.0 {
-            n = Vec3::new(-n.x, -n.y, n.z);
-        }
-        let inv = n.length_squared().sqrt().recip();
-        let n = if inv > 0.0 && inv.is_finite() {
-            n * inv
-        } else {
-            Vec3::Z
-        };
-        // ∂p/∂u, else the shading frame's x, else y, made orthogonal to n′.
-        let s = [h.dp_du, Vec3::X, Vec3::Y]
-            .into_iter()
-            .map(|a| (a - n * n.dot(a)).normalize_or_zero())
-            .find(|s| *s != Vec3::ZERO)
-            .unwrap_or(Vec3::Y);
-        Perturbed {
-            s,
-            t: n.cross(s),
-            n,
-        }
-    }
-
-    /// The hit as the nested BSDF sees it: everything in the perturbed frame, the geometric normal
-    /// taken as the perturbed one.
-    #[inline]
-    fn nested_hit(f: &Perturbed, h: &LocalHit) -> LocalHit {
-        LocalHit {
-            ng: Vec3::Z,
-            ..f.hit(h)
-        }
-    }
-
-    /// The terminator shadowing for the (unperturbed) direction `wi`, or 1 without it.
-    #[inline]
-    fn shadowing(&self, f: &Perturbed, wi: Vec3) -> f32 {
-        if !self.use_shadowing_function {
-            return 1.0;
-        }
-        let alpha2 = (0.125 * tan2_theta(f.n)).min(1.0);
-        2.0 / (1.0 + (1.0 + alpha2 * tan2_theta(wi)).sqrt())
+        tilted(du.cross(dv), h, self.flip_invalid_normals)
     }
 
     #[inline]
@@ -558,33 +587,25 @@ impl BumpMap {
         u2: Vec2,
     ) -> Option<BsdfSample> {
         let f = self.frame(h);
-        let mut s = self.nested.sample(ctx, &Self::nested_hit(&f, h), u1, u2)?;
-        let wi = f.to_world(s.wi);
-        if wi.z * s.wi.z <= 0.0 {
-            return None;
-        }
-        s.wi = wi;
-        s.weight *= self.shadowing(&f, wi);
-        (s.weight.max_element() > 0.0).then_some(s)
+        perturbed_sample(
+            &f,
+            &self.nested,
+            ctx,
+            h,
+            u1,
+            u2,
+            self.use_shadowing_function,
+        )
     }
 
     #[inline]
     pub(super) fn eval(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> Color {
         let f = self.frame(h);
-        let wp = f.to_local(wi);
-        if wi.z * wp.z <= 0.0 {
-            return Color::ZERO;
-        }
-        self.nested.eval(ctx, &Self::nested_hit(&f, h), wp) * self.shadowing(&f, wi)
+        perturbed_eval(&f, &self.nested, ctx, h, wi, self.use_shadowing_function)
     }
 
     #[inline]
     pub(super) fn pdf(&self, ctx: &BsdfContext, h: &LocalHit, wi: Vec3) -> f32 {
-        let f = self.frame(h);
-        let wp = f.to_local(wi);
-        if wi.z * wp.z <= 0.0 {
-            return 0.0;
-        }
-        self.nested.pdf(ctx, &Self::nested_hit(&f, h), wp)
+        perturbed_pdf(&self.frame(h), &self.nested, ctx, h, wi)
     }
 }
