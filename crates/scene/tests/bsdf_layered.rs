@@ -130,9 +130,9 @@ fn errors_name_the_place() {
 
 /// A `normalmap` scene renders the closed form: a flat diffuse rectangle (ρ = 0.5) whose map tilts the
 /// normal towards +x (∂p/∂u), n′ = normalize(0.5, 0, 0.7), under a directional light of irradiance 2
-/// gives ρ/π · 2 · (wi · n′) inside the rectangle. Mitsuba 3.9.1 renders this file (at 64 spp) with
-/// the image mean 0.0814, the closed form's 0.0817 over the rectangle's share of the film: the
-/// tangent-space convention is the same.
+/// gives ρ/π · 2 · (wi · n′) · G inside the rectangle, G Mitsuba 3.9.1's terminator shadowing
+/// (0.995 here). Mitsuba renders this file (at 64 spp) with the image mean 0.0814, the closed form's
+/// 0.0813 over the rectangle's share of the film: the tangent-space convention is the same.
 #[test]
 fn normalmap_renders_the_closed_form() {
     let xml = r#"<scene version="3.0.0">
@@ -151,7 +151,12 @@ fn normalmap_renders_the_closed_form() {
     let img = film.to_rgb();
     let wi = -Vec3::new(0.5, -0.2, -1.0).normalize();
     let n = Vec3::new(0.5, 0.0, 0.7).normalize();
-    let want = 0.5 / std::f32::consts::PI * 2.0 * wi.dot(n);
+    // Mitsuba 3.9.1's terminator shadowing (on by default): G = 2 / (1 + √(1 + α² tan² θi)),
+    // α² = min(tan² θ(n′) / 8, 1), θi the light's angle to the surface normal.
+    let tan2 = |c: f32| (1.0 - c * c) / (c * c);
+    let a2 = (tan2(n.z) / 8.0).min(1.0);
+    let g = 2.0 / (1.0 + (1.0 + a2 * tan2(wi.z)).sqrt());
+    let want = 0.5 / std::f32::consts::PI * 2.0 * wi.dot(n) * g;
     // The film's centre 4 × 4 pixels see the rectangle only.
     for y in 6..10 {
         for x in 6..10 {

@@ -367,8 +367,9 @@ fn microfacet_bsdfs_take_mitsubas_names_and_defaults() {
     };
     assert!(c.roughness.constant().is_none());
     assert!(matches!(c.roughness.alpha_u, Texture::Checkerboard { .. }));
-    assert_eq!(c.roughness.eval(glam::Vec2::new(0.1, 0.1)), (0.3, 0.3));
-    assert_eq!(c.roughness.eval(glam::Vec2::new(0.6, 0.1)), (0.05, 0.05));
+    // Read as a float, a checkerboard gives color1 on color0's squares (Mitsuba 3.9.1's eval_1).
+    assert_eq!(c.roughness.eval(glam::Vec2::new(0.1, 0.1)), (0.05, 0.05));
+    assert_eq!(c.roughness.eval(glam::Vec2::new(0.6, 0.1)), (0.3, 0.3));
     // Plastic: polypropylene / air, diffuse 0.5, linear, by default; a textured diffuse base.
     let s = load(r#"<shape type="sphere"><bsdf type="plastic"/></shape>"#);
     let Bsdf::Plastic(p) = first_material(&s) else {
