@@ -6,6 +6,7 @@
 //! else (an unwritable output file, say).
 
 mod checkpoint;
+mod explain_cmd;
 mod optics_cmd;
 mod plot_cmd;
 mod render_cmd;
@@ -33,6 +34,9 @@ enum Command {
     Render(render_cmd::RenderArgs),
     /// Merge partial renders (crops and sample ranges written as .exr) exactly into one image.
     Merge(render_cmd::MergeArgs),
+    /// Explain one pixel sample: its ray tree (Whitted) or path, with every interface's η1 → η2,
+    /// θi, θt or TIR, R⊥, R∥, R, T, Schlick, Schlick2, weights and the radiance each node adds.
+    Explain(explain_cmd::ExplainArgs),
 }
 
 /// Bad input found after argument parsing: reported as `error: ...` with exit code 2.
@@ -65,6 +69,7 @@ fn main() -> ExitCode {
         Command::Plot(args) => plot_cmd::run(&args).map(|()| None),
         Command::Render(args) => render_cmd::run(&args),
         Command::Merge(args) => render_cmd::run_merge(&args).map(|()| None),
+        Command::Explain(args) => explain_cmd::run(&args).map(|()| None),
     };
     match result {
         Ok(None) => ExitCode::SUCCESS,

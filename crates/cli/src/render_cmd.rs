@@ -207,7 +207,7 @@ fn parse_samples(s: &str) -> Result<Range<u32>, String> {
 /// definitions). The loader's warnings go to stderr; its errors are bad input (exit code 2).
 ///
 /// Also returns the files the scene was read from (none for the showcase), for checkpoints' digest.
-fn load_scene(
+pub(crate) fn load_scene(
     path: Option<&Path>,
     defines: &[(String, String)],
     res: Option<(u32, u32)>,

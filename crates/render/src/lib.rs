@@ -24,6 +24,7 @@ pub mod bsdf;
 pub mod camera;
 pub mod core;
 pub mod error;
+pub mod explain;
 pub mod film;
 pub mod integrator;
 #[cfg(feature = "io")]

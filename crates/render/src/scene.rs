@@ -31,6 +31,8 @@ pub struct Scene {
     /// Per shape: the media inside and outside it (Mitsuba's `interior`, `exterior`).
     shape_media: Vec<(Option<u32>, Option<u32>)>,
     camera_medium: Option<u32>,
+    /// Per shape, where it came from (`id`, else `file:line`), for `snell explain`.
+    shape_labels: Vec<Option<String>>,
     /// The camera.
     pub camera: Camera,
     /// The integrator and its parameters.
@@ -59,6 +61,7 @@ pub struct SceneBuilder {
     media: Vec<Homogeneous>,
     shape_media: Vec<(u32, Option<u32>, Option<u32>)>,
     camera_medium: Option<u32>,
+    shape_labels: Vec<(u32, String)>,
     camera: Option<Camera>,
     integrator: Integrator,
     settings: RenderSettings,
@@ -80,6 +83,7 @@ impl SceneBuilder {
             media: Vec::new(),
             shape_media: Vec::new(),
             camera_medium: None,
+            shape_labels: Vec::new(),
             camera: None,
             integrator: Integrator::default(),
             settings: RenderSettings::default(),
@@ -195,6 +199,11 @@ impl SceneBuilder {
         self.shape_material.push(material);
         self.shape_light.push(None);
         Ok(self.shapes.len() as u32 - 1)
+    }
+
+    /// Names shape `shape` (its `id`, or the `file:line` that declared it) for `snell explain`.
+    pub fn label_shape(&mut self, shape: u32, label: impl Into<String>) {
+        self.shape_labels.push((shape, label.into()));
     }
 
     /// Adds a shape group (Mitsuba's `shapegroup`): shapes with their material ids, invisible on their
@@ -410,6 +419,12 @@ impl SceneBuilder {
             .iter()
             .map(|&(g, m)| Instance::new(groups[g as usize].clone(), m))
             .collect::<Result<Vec<_>, _>>()?;
+        let mut shape_labels = vec![None; self.shape_material.len()];
+        for (s, label) in self.shape_labels {
+            if let Some(l) = shape_labels.get_mut(s as usize) {
+                *l = Some(label);
+            }
+        }
         Ok(Scene {
             name: self.name,
             warnings,
@@ -423,6 +438,7 @@ impl SceneBuilder {
             media: self.media,
             shape_media,
             camera_medium: self.camera_medium,
+            shape_labels,
             camera,
             integrator: self.integrator,
             settings: self.settings,
@@ -709,6 +725,15 @@ impl Scene {
     /// The geometry (shapes and BVH).
     pub fn geometry(&self) -> &Geometry {
         &self.geometry
+    }
+
+    /// What shape `shape` is called: the label the loader gave it (`id` or `file:line`), else
+    /// `shape N`.
+    pub fn shape_label(&self, shape: u32) -> String {
+        match self.shape_labels.get(shape as usize) {
+            Some(Some(l)) => l.clone(),
+            Some(None) | None => format!("shape {shape}"),
+        }
     }
 
     /// The BSDF of the shape that was hit.

@@ -1228,6 +1228,18 @@ impl<'a> Builder<'a> {
             Some(r) => self.b.emitter(shape, material, r),
         }
         .map_err(render_err(&e.loc))?;
+        // For `snell explain`: the shape's `id`, else the file line that declared it.
+        let label = match e.attr("id") {
+            Some(a) => a.value.clone(),
+            None => {
+                let file = e.loc.file.file_name().map_or_else(
+                    || e.loc.file.display().to_string(),
+                    |f| f.to_string_lossy().into_owned(),
+                );
+                format!("{file}:{}", e.loc.line)
+            }
+        };
+        self.b.label_shape(id, label);
         let (interior, exterior) = std::mem::take(&mut self.pending_media);
         if interior.is_some() || exterior.is_some() {
             self.b

@@ -16,6 +16,7 @@ use std::str::FromStr;
 use crate::Color;
 use crate::core::Ray;
 use crate::error::RenderError;
+use crate::explain::{NoRecord, Recorder};
 use crate::film::Film;
 use crate::render::{RenderSettings, RenderStats};
 use crate::sampling::Sampler;
@@ -291,6 +292,7 @@ impl Integrator {
     /// Estimates the radiance arriving along `ray` (at most `t_max` long), counting traced rays in `rays`.
     /// For [`Integrator::PTracer`], which has no per-ray estimate, this is the path tracer's with the
     /// same parameters (the same expected image); [`Integrator::render_particles`] renders it.
+    #[inline]
     pub fn radiance(
         &self,
         scene: &Scene,
@@ -299,9 +301,24 @@ impl Integrator {
         sampler: &mut Sampler,
         rays: &mut u64,
     ) -> Color {
+        self.radiance_recorded(scene, ray, t_max, sampler, rays, &mut NoRecord)
+    }
+
+    /// [`Integrator::radiance`], reporting the events of the whitted and path tracers to `rec`
+    /// (`snell explain`; the render passes [`NoRecord`], which compiles away). `volpath` and the
+    /// particle tracer's stand-in report nothing.
+    pub fn radiance_recorded<R: Recorder>(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        t_max: f32,
+        sampler: &mut Sampler,
+        rays: &mut u64,
+        rec: &mut R,
+    ) -> Color {
         match *self {
             Integrator::Whitted { max_depth } => {
-                whitted::radiance(scene, ray, t_max, max_depth, sampler, rays)
+                whitted::radiance(scene, ray, t_max, max_depth, sampler, rays, rec)
             }
             Integrator::Path {
                 max_depth,
@@ -323,6 +340,7 @@ impl Integrator {
                 },
                 sampler,
                 rays,
+                rec,
             ),
             Integrator::VolPath {
                 max_depth,
@@ -351,6 +369,7 @@ impl Integrator {
                 },
                 sampler,
                 rays,
+                rec,
             ),
         }
     }

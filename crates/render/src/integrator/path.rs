@@ -3,7 +3,8 @@
 //! `hide_emitters`, so images can be compared with Mitsuba's.
 
 use crate::Color;
-use crate::bsdf::{BsdfContext, BsdfFlags, LocalHit};
+use crate::bsdf::{BsdfContext, BsdfFlags, BsdfSample, LocalHit};
+use crate::explain::{HitEvent, NeeRecord, Recorder};
 use crate::core::{Ray, spawn_ray, spawn_ray_to};
 use crate::light::Light;
 use crate::medium::{AtSurface, MAX_CROSSINGS, PathMedia};
@@ -31,6 +32,7 @@ pub(super) fn radiance(
     params: Params,
     sampler: &mut Sampler,
     rays: &mut u64,
+    rec: &mut impl Recorder,
 ) -> Color {
     let lights = scene.lights();
     let light_select_pdf = if lights.is_empty() {
@@ -60,6 +62,7 @@ pub(super) fn radiance(
         let show_emitters = depth > 0 || !params.hide_emitters;
 
         let Some(hit) = hit else {
+            rec.on_miss(ray.d, Color::ZERO, 1.0);
             if show_emitters {
                 for env in scene.environment() {
                     let le = env.environment_radiance(ray.d);
@@ -70,6 +73,7 @@ pub(super) fn radiance(
                         }
                     };
                     l += throughput * le * w;
+                    rec.on_miss(ray.d, le, w);
                 }
             }
             break;
@@ -104,6 +108,17 @@ pub(super) fn radiance(
             }
         }
         crossings = 0;
+        // (Pure values only the recorder reads: without one they are not computed.)
+        rec.on_hit(&HitEvent {
+            hit: &hit,
+            bsdf: match &interface {
+                Some((b, _)) => b.as_ref(),
+                None => scene.bsdf(&hit),
+            },
+            local: &LocalHit::new(&hit, ray.d),
+            d: ray.d,
+            stack: nested.map(|_| &media.stack),
+        });
 
         // Emission from an area light hit on its front side.
         if show_emitters
@@ -117,7 +132,9 @@ pub(super) fn radiance(
                     power_heuristic(1, bp, 1, lp)
                 }
             };
-            l += throughput * radiance.eval(hit.uv) * w;
+            let le = radiance.eval(hit.uv);
+            l += throughput * le * w;
+            rec.on_emission(le, w);
         }
 
         // Mitsuba: a path may grow by one more vertex only while depth + 1 < max_depth.
@@ -146,14 +163,41 @@ pub(super) fn radiance(
                         None => (spawn_ray(&hit, ls.wi), f32::INFINITY),
                     };
                     *rays += 1;
-                    if !scene.occluded(&shadow, ts) {
+                    let occluded = scene.occluded(&shadow, ts);
+                    if !occluded {
                         let lp = light_select_pdf * ls.pdf;
+                        let bsdf_pdf = if ls.delta {
+                            0.0
+                        } else {
+                            bsdf.pdf(&ctx, &local, wi)
+                        };
                         let w = if ls.delta {
                             1.0
                         } else {
-                            power_heuristic(1, lp, 1, bsdf.pdf(&ctx, &local, wi))
+                            power_heuristic(1, lp, 1, bsdf_pdf)
                         };
                         l += throughput * f * ls.radiance * (w / lp);
+                        rec.on_nee(&NeeRecord {
+                            light: pick,
+                            wi: ls.wi,
+                            f,
+                            li: ls.radiance,
+                            light_pdf: lp,
+                            bsdf_pdf,
+                            mis: w,
+                            occluded,
+                        });
+                    } else {
+                        rec.on_nee(&NeeRecord {
+                            light: pick,
+                            wi: ls.wi,
+                            f,
+                            li: ls.radiance,
+                            light_pdf: light_select_pdf * ls.pdf,
+                            bsdf_pdf: 0.0,
+                            mis: 0.0,
+                            occluded,
+                        });
                     }
                 }
             }
@@ -168,6 +212,10 @@ pub(super) fn radiance(
         if bs.pdf.is_nan() || bs.pdf <= 0.0 || !bs.weight.is_finite() {
             break; // a zero pdf or a grazing degenerate sample ends the path instead of producing NaN
         }
+        rec.on_bsdf_sample(&BsdfSample {
+            wi: hit.shading.to_world(bs.wi),
+            ..bs
+        });
         throughput *= bs.weight;
         eta *= bs.eta;
         if let Some((_, after)) = interface
@@ -190,7 +238,9 @@ pub(super) fn radiance(
             break;
         }
         if depth >= params.rr_depth {
-            if sampler.next_1d() >= q {
+            let ended = sampler.next_1d() >= q;
+            rec.on_roulette(q, !ended);
+            if ended {
                 break;
             }
             throughput /= q;

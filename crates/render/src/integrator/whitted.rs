@@ -6,7 +6,8 @@
 //! lobe, so the branch weight is R or T exactly. Glossy lobes are evaluated for direct light only.
 
 use crate::Color;
-use crate::bsdf::{Bsdf, BsdfContext, BsdfFlags, LocalHit};
+use crate::bsdf::{Bsdf, BsdfContext, BsdfFlags, BsdfSample, LocalHit};
+use crate::explain::{HitEvent, Recorder};
 use crate::core::{Ray, SurfaceHit, spawn_ray, spawn_ray_to};
 use crate::light::Light;
 use crate::medium::{AtSurface, MAX_CROSSINGS, PathMedia};
@@ -21,11 +22,12 @@ pub(super) fn radiance(
     max_depth: u32,
     sampler: &mut Sampler,
     rays: &mut u64,
+    rec: &mut impl Recorder,
 ) -> Color {
     let media = scene
         .nested()
         .map_or_else(PathMedia::default, |v| PathMedia::start(v, scene, ray));
-    trace(scene, ray, t_max, 0, max_depth, 1.0, media, sampler, rays)
+    trace(scene, ray, t_max, 0, max_depth, 1.0, media, sampler, rays, rec)
 }
 
 /// A branch whose weight (the product of the R and T factors down the tree, largest channel) falls
@@ -46,6 +48,7 @@ fn trace(
     mut media: PathMedia,
     sampler: &mut Sampler,
     rays: &mut u64,
+    rec: &mut impl Recorder,
 ) -> Color {
     let mut ray = *ray;
     let mut t_max = t_max;
@@ -55,10 +58,12 @@ fn trace(
     let (hit, interface, from) = loop {
         *rays += 1;
         let Some(hit) = scene.intersect(&ray, t_max) else {
-            return scene
+            let le = scene
                 .environment()
                 .map(|l| l.environment_radiance(ray.d))
                 .sum();
+            rec.on_miss(ray.d, le, 1.0);
+            return le;
         };
         let Some(vols) = scene
             .nested()
@@ -87,9 +92,19 @@ fn trace(
         None => scene.bsdf(&hit),
     };
     let local = LocalHit::new(&hit, d);
+    rec.on_hit(&HitEvent {
+        hit: &hit,
+        bsdf,
+        local: &local,
+        d,
+        stack: scene.nested().map(|_| &media.stack),
+    });
+    rec.on_emission(l, 1.0);
     let flags = bsdf.flags();
     if flags.intersects(BsdfFlags::SMOOTH) {
-        l += direct(scene, &hit, bsdf, &local, sampler, rays);
+        let ld = direct(scene, &hit, bsdf, &local, sampler, rays);
+        rec.on_direct(ld);
+        l += ld;
     }
     if depth + 1 < max_depth {
         for lobe in [
@@ -115,6 +130,13 @@ fn trace(
                 {
                     next_media.transmit(*after);
                 }
+                rec.enter_branch(
+                    lobe,
+                    &BsdfSample {
+                        wi: hit.shading.to_world(s.wi),
+                        ..s
+                    },
+                );
                 l += s.weight
                     * trace(
                         scene,
@@ -126,7 +148,9 @@ fn trace(
                         next_media,
                         sampler,
                         rays,
+                        rec,
                     );
+                rec.leave_branch();
             }
         }
     }

@@ -181,6 +181,54 @@ pub(crate) fn validate(
     Ok((crop, samples))
 }
 
+/// The camera side of one pixel sample: steps 1-3 of the loop in the module documentation.
+#[derive(Clone, Debug)]
+pub struct CameraSample {
+    /// The sample's generator, after the film and lens dimensions (the integrator goes on with it).
+    pub sampler: Sampler,
+    /// The film point (pixel units, from the top left).
+    pub film_point: Vec2,
+    /// The lens sample.
+    pub lens: Vec2,
+    /// The camera ray.
+    pub ray: Ray,
+    /// Its length.
+    pub t_max: f32,
+}
+
+/// Sample `s` of pixel (`x`, `y`): its generator, film point, lens point and camera ray, as
+/// [`render_with`] makes them (and `snell explain`, so it traces the very same sample).
+/// `pixel_box` is [`Filter::is_pixel_box`] of the render's filter.
+#[inline]
+pub fn camera_sample(
+    camera: &Camera,
+    seed: u64,
+    x: u32,
+    y: u32,
+    s: u32,
+    pixel_box: bool,
+) -> CameraSample {
+    let corner = Vec2::new(x as f32, y as f32);
+    let mut sampler = Sampler::new(seed, x, y, s);
+    let u = sampler.next_2d();
+    // The pixel box keeps the film point of the earlier filter-sampling driver (the same bits);
+    // the splatting filters take Mitsuba 3's `pos + u`.
+    let film_point = if pixel_box {
+        (corner + 0.5) + (u - 0.5)
+    } else {
+        corner + u
+    };
+    let lens = sampler.next_2d();
+    let (ray, t_max) = camera.generate_ray(film_point, lens);
+    CameraSample {
+        sampler,
+        film_point,
+        lens,
+        ray,
+        t_max,
+    }
+}
+
 /// Renders the crop and sample range of `settings` through `camera`, calling `radiance` for every
 /// camera ray. See the module documentation for the loop, the dropping of bad samples and the
 /// determinism guarantee. Errors on invalid settings (crop outside the image or empty, empty sample
@@ -225,20 +273,14 @@ where
         for y in tile[1]..tile[3] {
             for x in tile[0]..tile[2] {
                 let i = film.index(x, y).unwrap_or(0);
-                let corner = Vec2::new(x as f32, y as f32);
-                let centre = corner + 0.5;
                 for s in samples.clone() {
-                    let mut sampler = Sampler::new(seed, x, y, s);
-                    let u = sampler.next_2d();
-                    // The pixel box keeps the film point of the earlier filter-sampling driver
-                    // (the same bits); the splatting filters take Mitsuba 3's `pos + u`.
-                    let film_point = if pixel_box {
-                        centre + (u - 0.5)
-                    } else {
-                        corner + u
-                    };
-                    let lens = sampler.next_2d();
-                    let (ray, t_max) = camera.generate_ray(film_point, lens);
+                    let CameraSample {
+                        mut sampler,
+                        film_point,
+                        ray,
+                        t_max,
+                        ..
+                    } = camera_sample(camera, seed, x, y, s, pixel_box);
                     rays += 1;
                     let c = radiance(&ray, t_max, &mut sampler, &mut rays);
                     let c = if c.is_finite() && c.min_element() >= 0.0 {
