@@ -168,7 +168,11 @@ fn dot_is_well_formed_with_one_line_per_node() {
             assert!(depth >= 0);
         }
         assert_eq!((depth, quoted), (0, false), "{dot}");
-        let nodes = dot.lines().filter(|l| l.starts_with("  n") && !l.contains("->"));
+        let nodes = dot.lines().filter(|l| {
+            l.starts_with("  n")
+                && l.as_bytes().get(3).is_some_and(u8::is_ascii_digit)
+                && !l.contains(" -> ")
+        });
         let edges = dot.lines().filter(|l| l.contains(" -> ")).count();
         let n = nodes.count();
         // Same tree as the json.
