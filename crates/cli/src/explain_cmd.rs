@@ -106,7 +106,7 @@ pub fn run(args: &ExplainArgs) -> Result<()> {
 
 fn c3(c: Color) -> String {
     if c.x == c.y && c.y == c.z {
-        format!("{}", g(c.x))
+        g(c.x)
     } else {
         format!("({}, {}, {})", g(c.x), g(c.y), g(c.z))
     }
@@ -121,7 +121,11 @@ fn g(x: f32) -> String {
     if x == 0.0 {
         return "0".into();
     }
-    let s = format!("{:.*}", (5 - x.abs().log10().floor() as i32).clamp(0, 9) as usize, x);
+    let s = format!(
+        "{:.*}",
+        (5 - x.abs().log10().floor() as i32).clamp(0, 9) as usize,
+        x
+    );
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
@@ -138,7 +142,9 @@ fn interface_line(i: &InterfaceRecord) -> String {
         Some(t) => format!("θi {}  θt {}", deg(i.theta_i), deg(t)),
         None => format!("θi {}  TIR", deg(i.theta_i)),
     };
-    let critical = i.theta_c.map_or(String::new(), |c| format!("  θc {}", deg(c)));
+    let critical = i
+        .theta_c
+        .map_or(String::new(), |c| format!("  θc {}", deg(c)));
     format!(
         "η {} → {}  {angles}{critical}  R⊥ {}  R∥ {}  R {}  T {}  Schlick {}  Schlick2 {}  used: {} = {}",
         g(i.eta1),
@@ -220,7 +226,11 @@ fn describe(n: &Node) -> (String, Vec<String>) {
 fn draw(n: &Node, prefix: &str, connector: &str, child_prefix: &str, out: &mut String) {
     let (head, lines) = describe(n);
     let _ = writeln!(out, "{prefix}{connector}{head}");
-    let bar = if n.children.is_empty() { "   " } else { "│  " };
+    let bar = if n.children.is_empty() {
+        "   "
+    } else {
+        "│  "
+    };
     for l in lines {
         let _ = writeln!(out, "{prefix}{child_prefix}{bar}{l}");
     }
@@ -335,12 +345,7 @@ fn node_json(n: &Node, next_id: &mut usize) -> Value {
             o["direction"] = arr3(*direction);
         }
     }
-    o["children"] = Value::Array(
-        n.children
-            .iter()
-            .map(|c| node_json(c, next_id))
-            .collect(),
-    );
+    o["children"] = Value::Array(n.children.iter().map(|c| node_json(c, next_id)).collect());
     o
 }
 

@@ -21,10 +21,7 @@ fn glass_sphere() -> PathBuf {
 }
 
 fn defines() -> Vec<(String, String)> {
-    vec![
-        ("res".into(), "48".into()),
-        ("spp".into(), "8".into()),
-    ]
+    vec![("res".into(), "48".into()), ("spp".into(), "8".into())]
 }
 
 /// Pixels on the sphere (its rim and centre), on the floor seen through and beside it, the sky.
@@ -153,7 +150,10 @@ fn dot_is_well_formed_with_one_line_per_node() {
         ]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let dot = String::from_utf8(o.stdout).unwrap();
-        assert!(dot.starts_with("digraph explain {\n") && dot.ends_with("}\n"), "{dot}");
+        assert!(
+            dot.starts_with("digraph explain {\n") && dot.ends_with("}\n"),
+            "{dot}"
+        );
         // Braces balance outside quoted labels, and quotes pair up.
         let (mut depth, mut quoted, mut escaped) = (0i32, false, false);
         for ch in dot.chars() {
@@ -197,7 +197,10 @@ fn table_draws_the_tree() {
     let o = explain_cli(&["--pixel", "24,30", "--integrator", "whitted"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let t = String::from_utf8(o.stdout).unwrap();
-    assert!(t.contains("├─ reflection") || t.contains("└─ reflection"), "{t}");
+    assert!(
+        t.contains("├─ reflection") || t.contains("└─ reflection"),
+        "{t}"
+    );
     assert!(t.contains("transmission"), "{t}");
     assert!(t.contains("η 1 → 1.5"), "{t}");
     // The sphere is labelled by the line that declared it.
@@ -214,7 +217,10 @@ fn bad_requests_are_one_error_line() {
         let o = explain_cli(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
         let err = String::from_utf8_lossy(&o.stderr);
-        assert!(err.starts_with("error:") && err.contains(needle), "{args:?}: {err}");
+        assert!(
+            err.starts_with("error:") && err.contains(needle),
+            "{args:?}: {err}"
+        );
         assert!(!err.contains("panicked"), "{err}");
     }
 }

@@ -13,7 +13,8 @@
 //!
 //! Layout, one folder per concept (interface in `mod.rs`, one implementation a file): [`core`],
 //! [`sampling`], [`shape`], [`accel`], [`bsdf`], [`texture`], [`light`], [`camera`], [`integrator`],
-//! [`film`], [`scene`], and [`render`], the one entry point. File and image I/O ([`io`]) and the
+//! [`film`], [`scene`], [`explain`] (one pixel sample's recorded ray tree), and [`render`], the one
+//! entry point. File and image I/O ([`io`]) and the
 //! progress bar are behind the default `io` and `progress` features, threads behind `parallel`, so
 //! `cargo build --no-default-features --target wasm32-unknown-unknown` builds the core.
 

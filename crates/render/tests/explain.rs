@@ -52,7 +52,11 @@ fn sphere_hit(o: DVec3, d: DVec3) -> DVec3 {
     let b = o.dot(d);
     let c = o.length_squared() - 1.0;
     let disc = (b * b - c).sqrt();
-    let t = if -b - disc > 1e-6 { -b - disc } else { -b + disc };
+    let t = if -b - disc > 1e-6 {
+        -b - disc
+    } else {
+        -b + disc
+    };
     o + t * d
 }
 
@@ -188,7 +192,13 @@ fn whitted_tree_from_outside_matches_the_geometry() {
     let scene = scene(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO);
     let whitted = Integrator::Whitted { max_depth: 4 };
     let mut checked = 0;
-    for (x, y, k) in [(16, 16, 0), (20, 9, 1), (28, 16, 2), (5, 27, 3), (30, 30, 0)] {
+    for (x, y, k) in [
+        (16, 16, 0),
+        (20, 9, 1),
+        (28, 16, 2),
+        (5, 27, 3),
+        (30, 30, 0),
+    ] {
         let ex = explain(&scene, whitted, &settings(), (x, y), k).unwrap();
         let root = ex.root.as_ref().unwrap();
         let (o, d) = (ex.origin.as_dvec3(), ex.direction.as_dvec3().normalize());
@@ -221,12 +231,7 @@ fn whitted_tree_from_outside_matches_the_geometry() {
         );
         let (p2, e2) = check_hit(refr, p1, td);
         close("inner θi = outer θt", e2.theta_i, e1.theta_t.unwrap(), 1e-9);
-        close(
-            "inner θt = outer θi",
-            e2.theta_t.unwrap(),
-            e1.theta_i,
-            1e-9,
-        );
+        close("inner θt = outer θi", e2.theta_t.unwrap(), e1.theta_i, 1e-9);
         // Its internal reflection hits the sphere again, from inside.
         let inner = child(refr, "reflection").expect("an internal reflection");
         check_hit(inner, p2, Expected::reflect(p2, td));
@@ -248,7 +253,15 @@ fn inside_the_glass_rays_beyond_the_critical_angle_are_totally_reflected() {
     let scene = scene(Vec3::ZERO, Vec3::new(0.0, 0.0, -1.0));
     let whitted = Integrator::Whitted { max_depth: 3 };
     let (mut tir, mut refracted) = (0, 0);
-    for (x, y) in [(16, 16), (22, 16), (29, 16), (8, 6), (16, 30), (27, 26), (14, 18)] {
+    for (x, y) in [
+        (16, 16),
+        (22, 16),
+        (29, 16),
+        (8, 6),
+        (16, 30),
+        (27, 26),
+        (14, 18),
+    ] {
         let ex = explain(&scene, whitted, &settings(), (x, y), 0).unwrap();
         let root = ex.root.as_ref().unwrap();
         let (o, d) = (ex.origin.as_dvec3(), ex.direction.as_dvec3().normalize());
@@ -269,7 +282,10 @@ fn inside_the_glass_rays_beyond_the_critical_angle_are_totally_reflected() {
             }
         }
     }
-    assert!(tir >= 2 && refracted >= 2, "{tir} TIR, {refracted} refracted");
+    assert!(
+        tir >= 2 && refracted >= 2,
+        "{tir} TIR, {refracted} refracted"
+    );
 }
 
 #[test]
@@ -291,7 +307,12 @@ fn path_vertices_carry_their_samples_and_add_up() {
             "reflection" => close("pdf R", b.pdf.into(), e1.r(), 1e-5),
             "transmission" => {
                 close("pdf T", b.pdf.into(), 1.0 - e1.r(), 1e-5);
-                close("weight", b.weight.x.into(), (e1.eta1 / e1.eta2).powi(2), 1e-5);
+                close(
+                    "weight",
+                    b.weight.x.into(),
+                    (e1.eta1 / e1.eta2).powi(2),
+                    1e-5,
+                );
                 check_hit(next, p1, e1.refract(p1, d));
             }
             other => panic!("lobe {other}"),

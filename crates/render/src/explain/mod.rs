@@ -330,12 +330,10 @@ pub fn bsdf_name(bsdf: &Bsdf) -> &'static str {
 /// The interface record of a BSDF that is a dielectric boundary.
 fn interface_of(bsdf: &Bsdf, local: &LocalHit) -> Option<InterfaceRecord> {
     match bsdf {
-        Bsdf::Dielectric(d) => Some(InterfaceRecord::new(
-            local, d.ext_ior, d.int_ior, d.fresnel,
-        )),
-        Bsdf::RoughDielectric(d) => Some(InterfaceRecord::new(
-            local, d.ext_ior, d.int_ior, d.fresnel,
-        )),
+        Bsdf::Dielectric(d) => Some(InterfaceRecord::new(local, d.ext_ior, d.int_ior, d.fresnel)),
+        Bsdf::RoughDielectric(d) => {
+            Some(InterfaceRecord::new(local, d.ext_ior, d.int_ior, d.fresnel))
+        }
         Bsdf::Diffuse(_)
         | Bsdf::Conductor(_)
         | Bsdf::ThinDielectric(_)

@@ -4,8 +4,8 @@
 
 use crate::Color;
 use crate::bsdf::{BsdfContext, BsdfFlags, BsdfSample, LocalHit};
-use crate::explain::{HitEvent, NeeRecord, Recorder};
 use crate::core::{Ray, spawn_ray, spawn_ray_to};
+use crate::explain::{HitEvent, NeeRecord, Recorder};
 use crate::light::Light;
 use crate::medium::{AtSurface, MAX_CROSSINGS, PathMedia};
 use crate::sampling::{Sampler, power_heuristic};

@@ -7,8 +7,8 @@
 
 use crate::Color;
 use crate::bsdf::{Bsdf, BsdfContext, BsdfFlags, BsdfSample, LocalHit};
-use crate::explain::{HitEvent, Recorder};
 use crate::core::{Ray, SurfaceHit, spawn_ray, spawn_ray_to};
+use crate::explain::{HitEvent, Recorder};
 use crate::light::Light;
 use crate::medium::{AtSurface, MAX_CROSSINGS, PathMedia};
 use crate::sampling::Sampler;
@@ -27,7 +27,9 @@ pub(super) fn radiance(
     let media = scene
         .nested()
         .map_or_else(PathMedia::default, |v| PathMedia::start(v, scene, ray));
-    trace(scene, ray, t_max, 0, max_depth, 1.0, media, sampler, rays, rec)
+    trace(
+        scene, ray, t_max, 0, max_depth, 1.0, media, sampler, rays, rec,
+    )
 }
 
 /// A branch whose weight (the product of the R and T factors down the tree, largest channel) falls
