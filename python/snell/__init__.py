@@ -5,6 +5,7 @@ the snell ray tracer rendering to numpy arrays, locally or across a Ray cluster.
   (30, 31), Schlick2 (32), critical (26) and Brewster's angles, conductor Fresnel; broadcasting,
   float32/float64, GIL released, multithreaded, bit-identical to the Rust crate.
 - :func:`load_scene`, :func:`render`, :func:`write_image`: scenes (Mitsuba 3 XML) to float32 arrays.
+- :func:`explain`: one pixel sample's ray tree (η1 → η2, θi, θt, R, T, ... per interface) as dataclasses.
 - :mod:`snell.accel`: cast millions of rays against a triangle mesh from numpy (closest and any hit).
 - :mod:`snell.plot`: the paper's figures with matplotlib (``pip install snell[plot]``).
 - :mod:`snell.distributed`: one frame or an animation across a Ray cluster, merged exactly.
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 from . import accel, optics
 from ._native import Scene, SceneError, SnellError, __version__
+from ._explain import Explanation, explain
 from ._render import SceneWarning, load_scene, render, showcase, write_image
 
 __all__ = [
@@ -24,6 +26,8 @@ __all__ = [
     "__version__",
     "accel",
     "distributed",
+    "explain",
+    "Explanation",
     "load_scene",
     "optics",
     "plot",

@@ -3,7 +3,7 @@
 broadcast arrays of one dtype."""
 
 from os import PathLike
-from typing import Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -80,6 +80,15 @@ def partial_info(
 def write_partial(path: str | PathLike[str], bytes: bytes, exposure: float = 0.0) -> None: ...
 def read_partial(path: str | PathLike[str]) -> bytes: ...
 def write_image(path: str | PathLike[str], array: F32, exposure: float = 0.0) -> None: ...
+def explain(
+    scene: Scene,
+    x: int,
+    y: int,
+    sample: int = 0,
+    seed: int | None = None,
+    integrator: str | None = None,
+    max_depth: int | None = None,
+) -> dict[str, Any]: ...
 
 class AccelMesh:
     """A triangle mesh under snell's BVH; use :class:`snell.accel.TriangleMesh`."""

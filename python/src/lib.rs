@@ -13,6 +13,7 @@
 
 mod accel;
 mod errors;
+mod explain;
 mod optics;
 mod render;
 
@@ -26,5 +27,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     optics::register(m)?;
     render::register(m)?;
     accel::register(m)?;
+    explain::register(m)?;
     Ok(())
 }
