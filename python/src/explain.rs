@@ -140,8 +140,9 @@ fn explain<'py>(
             ..Overrides::default()
         })
         .map_err(render_error)?;
+    let sc = &scene.scene;
     let ex = py
-        .detach(|| explain_sample(&scene.scene, job.integrator, &job.settings, (x, y), sample))
+        .detach(|| explain_sample(sc, job.integrator, &job.settings, (x, y), sample))
         .map_err(render_error)?;
     let d = PyDict::new(py);
     d.set_item("integrator", ex.integrator)?;

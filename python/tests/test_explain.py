@@ -27,7 +27,7 @@ def test_the_tree_adds_up_to_the_rendered_pixel(integrator):
 
 
 def test_interfaces_obey_snell_and_fresnel():
-    ex = snell.explain(GLASS, (24, 30), integrator="whitted")
+    ex = snell.explain(snell.load_scene(GLASS, res=48), (24, 30), integrator="whitted")
     interfaces = [n.hit.interface for n in ex.root.walk() if n.hit and n.hit.interface]
     assert len(interfaces) >= 2
     first = ex.root.hit.interface
