@@ -342,3 +342,49 @@ fn bad_requests_are_errors() {
     let e = explain(&scene, pt, &settings(), (0, 0), 0).unwrap_err();
     assert!(e.to_string().contains("not supported yet"), "{e}");
 }
+
+#[test]
+fn nested_volumes_show_the_medium_stacks_indices() {
+    use snell_render::medium::NestedBsdf;
+    // Water (n = 1.33, priority 1, radius 1) with a glass ball (n = 1.5, priority 2, radius 0.5)
+    // inside, both at the origin: the axial ray meets 1 → 1.33, 1.33 → 1.5, 1.5 → 1.33, 1.33 → 1.
+    let mut b = SceneBuilder::new("nested");
+    for (r, ior, priority) in [(1.0, 1.33, 1), (0.5, 1.5, 2)] {
+        let m = b
+            .nested_material(NestedBsdf::Smooth(Dielectric::new(ior, 1.0)), priority)
+            .unwrap();
+        b.shape(Shape::sphere(Vec3::ZERO, r).unwrap(), m).unwrap();
+    }
+    let to_world = Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y).unwrap()
+        * Affine3A::from_scale(Vec3::new(0.01, 0.01, 1.0));
+    b.camera(Camera::orthographic(to_world, 3, 3).unwrap());
+    let scene = b.build().unwrap();
+    let ex = explain(
+        &scene,
+        Integrator::Whitted { max_depth: 8 },
+        &settings(),
+        (1, 1),
+        0,
+    )
+    .unwrap();
+    let mut node = ex.root.as_ref().unwrap();
+    let mut seen = Vec::new();
+    loop {
+        let Event::Hit(h) = &node.event else { break };
+        let i = h.interface.expect("an interface");
+        seen.push((i.eta1, i.eta2, h.media.as_ref().map(Vec::len)));
+        match child(node, "transmission") {
+            Some(c) => node = c,
+            None => break,
+        }
+    }
+    assert_eq!(
+        seen,
+        [
+            (1.0, 1.33, Some(0)),
+            (1.33, 1.5, Some(1)),
+            (1.5, 1.33, Some(2)),
+            (1.33, 1.0, Some(1)),
+        ]
+    );
+}
