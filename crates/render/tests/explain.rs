@@ -369,8 +369,7 @@ fn nested_volumes_show_the_medium_stacks_indices() {
     .unwrap();
     let mut node = ex.root.as_ref().unwrap();
     let mut seen = Vec::new();
-    loop {
-        let Event::Hit(h) = &node.event else { break };
+    while let Event::Hit(h) = &node.event {
         let i = h.interface.expect("an interface");
         seen.push((i.eta1, i.eta2, h.media.as_ref().map(Vec::len)));
         match child(node, "transmission") {
