@@ -324,6 +324,7 @@ pub fn bsdf_name(bsdf: &Bsdf) -> &'static str {
         Bsdf::NormalMap(_) => "normalmap",
         Bsdf::Principled(_) => "principled",
         Bsdf::PrincipledThin(_) => "principledthin",
+        Bsdf::BumpMap(_) => "bumpmap",
     }
 }
 
@@ -346,7 +347,8 @@ fn interface_of(bsdf: &Bsdf, local: &LocalHit) -> Option<InterfaceRecord> {
         | Bsdf::Blend(_)
         | Bsdf::NormalMap(_)
         | Bsdf::Principled(_)
-        | Bsdf::PrincipledThin(_) => None,
+        | Bsdf::PrincipledThin(_)
+        | Bsdf::BumpMap(_) => None,
     }
 }
 
