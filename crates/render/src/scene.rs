@@ -393,8 +393,16 @@ impl SceneBuilder {
                     .and_then(|x| x.1);
                 by_material[m as usize] = Some(v);
             }
+            // Shapes of more than a few dozen primitives get a BVH for the coincident-surface
+            // search, which would otherwise test all of them at every hit on a volume.
             let shapes = (0..self.shapes.len() as u32)
                 .filter(|&s| by_material[self.shape_material[s as usize] as usize].is_some())
+                .map(|s| {
+                    let shape = &self.shapes[s as usize];
+                    let index =
+                        (shape.primitive_count() > 32).then(|| Geometry::shape_index(shape));
+                    (s, index)
+                })
                 .collect();
             Volumes::new(world_ior, by_material, shapes)
         });

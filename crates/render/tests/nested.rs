@@ -254,3 +254,74 @@ fn a_volume_inside_another_is_an_interface_between_their_indices() {
         ],
     );
 }
+
+/// A box [x0, x1] × [−1, 1]² as a closed mesh, each face cut into k × k quads (outward normals), so
+/// it has more primitives than the coincident-surface search tests one by one.
+fn mesh_box(x0: f32, x1: f32, k: u32) -> Shape {
+    use snell_render::shape::TriangleMesh;
+    let (mut positions, mut indices) = (Vec::new(), Vec::new());
+    let lo = Vec3::new(x0, -1.0, -1.0);
+    let hi = Vec3::new(x1, 1.0, 1.0);
+    let size = hi - lo;
+    // (axis of the normal, side): the other two axes span the face.
+    for axis in 0..3 {
+        for side in [0.0f32, 1.0] {
+            let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+            let base = positions.len() as u32;
+            for j in 0..=k {
+                for i in 0..=k {
+                    let mut p = Vec3::ZERO;
+                    p[axis] = lo[axis] + side * size[axis];
+                    p[a] = lo[a] + size[a] * i as f32 / k as f32;
+                    p[b] = lo[b] + size[b] * j as f32 / k as f32;
+                    positions.push(p);
+                }
+            }
+            for j in 0..k {
+                for i in 0..k {
+                    let v = |i: u32, j: u32| base + j * (k + 1) + i;
+                    let (p00, p10, p01, p11) = (v(i, j), v(i + 1, j), v(i, j + 1), v(i + 1, j + 1));
+                    // (a, b, axis) is right-handed, so a→b winding faces +axis.
+                    if side > 0.5 {
+                        indices.push([p00, p10, p11]);
+                        indices.push([p00, p11, p01]);
+                    } else {
+                        indices.push([p00, p11, p10]);
+                        indices.push([p00, p01, p11]);
+                    }
+                }
+            }
+        }
+    }
+    let mesh = TriangleMesh {
+        positions,
+        normals: None,
+        uvs: None,
+        indices,
+    };
+    Shape::mesh(mesh, Affine3A::IDENTITY).unwrap()
+}
+
+#[test]
+fn touching_meshes_meet_in_one_interface() {
+    // Two boxes of 96 triangles each sharing the face x = 1 vertex for vertex: the shared face is
+    // glass|water (found through each mesh's own BVH, not triangle by triangle).
+    let s = scene(vec![
+        (mesh_box(-1.0, 1.0, 4), GLASS, 1),
+        (mesh_box(1.0, 3.0, 4), WATER, 1),
+    ]);
+    assert!(s.geometry().shapes()[0].primitive_count() > 32);
+    // y = 0.5 and z = 0 run along edges shared by two triangles of each face, (0.5, 0) through a
+    // vertex shared by several: each shape still counts once.
+    for (y, z) in [(0.1f32, 0.2f32), (0.5, 0.2), (-0.73, 0.0), (0.5, 0.0)] {
+        let fwd = walk(&s, Vec3::new(-3.0, y, z), Vec3::X);
+        assert_walk(
+            &fwd,
+            &[
+                (-1.0, Some((1.0, GLASS))),
+                (1.0, Some((GLASS, WATER))),
+                (3.0, Some((WATER, 1.0))),
+            ],
+        );
+    }
+}

@@ -21,6 +21,7 @@ pub mod wide;
 use crate::RenderError;
 use crate::core::{Aabb, Ray, SurfaceHit};
 use crate::shape::{Shape, TriangleRay, intersect_triangle};
+use bvh::Bvh;
 pub use instance::{Instance, ShapeGroup};
 pub use simd::SimdPath;
 use wide::{Found, FoundKind, Prim, WideBvh};
@@ -239,38 +240,36 @@ impl Geometry {
         })
     }
 
-    /// Every hit with `t0 < t < t1` on the direct shapes `shapes` (indices into [`Geometry::shapes`]),
-    /// in no particular order, found by testing each of their primitives: the coincident surfaces of
-    /// touching nested volumes, which one closest-hit query cannot list (the nearest hides the
-    /// others at the same distance). Linear in the primitives of the shapes whose box the segment
-    /// touches, so meant for short segments and few shapes.
+    /// Every hit with `t0 < t < t1` on the direct shapes `shapes` (indices into [`Geometry::shapes`],
+    /// each with an optional [`Bvh`] over its primitives' bounds), in no particular order, found by
+    /// testing each primitive whose box the segment touches: the coincident surfaces of touching
+    /// nested volumes, which one closest-hit query cannot list (the nearest hides the others at the
+    /// same distance). With a shape's `Bvh` only the leaves the segment's box overlaps are tested;
+    /// without one every primitive is, so leave it out only for small shapes.
     pub fn hits_on_shapes(
         &self,
         ray: &Ray,
         t0: f32,
         t1: f32,
-        shapes: &[u32],
+        shapes: &[(u32, Option<&Bvh>)],
         out: &mut Vec<SurfaceHit>,
     ) {
         let seg = Aabb::from_corners(ray.at(t0.max(0.0)), ray.at(t1));
         let start = Ray::new(ray.at(t0.max(0.0)), ray.d);
         let span = t1 - t0.max(0.0);
         let tr = TriangleRay::new(&start);
-        for &s in shapes {
+        let overlaps = |b: &Aabb| b.min.cmple(seg.max).all() && seg.min.cmple(b.max).all();
+        let mut stack: Vec<usize> = Vec::new();
+        for &(s, index) in shapes {
             let Some(shape) = self.shapes.get(s as usize) else {
                 continue;
             };
-            let b = shape.bounds();
-            if !(b.min.cmple(seg.max).all() && seg.min.cmple(b.max).all()) {
+            if !overlaps(&shape.bounds()) {
                 continue;
             }
             let first = self.prim_start[s as usize];
             let n = (self.prim_start[s as usize + 1] - first) as usize;
-            for l in 0..n {
-                let shift = |mut h: SurfaceHit| {
-                    h.t += t0.max(0.0);
-                    h
-                };
+            let mut test = |l: usize| {
                 let hit = match shape.triangle(l) {
                     // Most triangles lie nowhere near the short segment: a box test first.
                     Some(v)
@@ -283,11 +282,45 @@ impl Geometry {
                         .and_then(|(t, b)| shape.hit_triangle(l, &v, t, b, s, first + l as u32)),
                     None => shape.hit_analytic(&start, span, s, first + l as u32),
                 };
-                if let Some(h) = hit.map(shift) {
+                if let Some(mut h) = hit {
+                    h.t += t0.max(0.0);
                     out.push(h);
                 }
+            };
+            match index {
+                Some(bvh) if bvh.node_count() > 0 => {
+                    stack.clear();
+                    stack.push(0);
+                    while let Some(i) = stack.pop() {
+                        let node = bvh.node(i);
+                        if !overlaps(&node.bounds()) {
+                            continue;
+                        }
+                        if node.is_leaf() {
+                            let (o, c) = (node.offset as usize, node.count as usize);
+                            for &l in &bvh.prim_indices()[o..o + c] {
+                                if (l as usize) < n {
+                                    test(l as usize);
+                                }
+                            }
+                        } else {
+                            stack.push(node.offset as usize);
+                            stack.push(node.offset as usize + 1);
+                        }
+                    }
+                }
+                Some(_) | None => (0..n).for_each(&mut test),
             }
         }
+    }
+
+    /// A [`Bvh`] over the primitives of shape `s` (for [`Geometry::hits_on_shapes`]).
+    pub fn shape_index(shape: &Shape) -> Bvh {
+        let bounds: Vec<Aabb> = (0..shape.primitive_count())
+            .map(|i| shape.primitive_bounds(i))
+            .collect();
+        let centroids: Vec<Vec3> = bounds.iter().map(Aabb::centroid).collect();
+        Bvh::build(&bounds, &centroids)
     }
 
     /// Every primitive straight from the shapes, in id order.

@@ -21,6 +21,7 @@ pub mod homogeneous;
 
 pub use homogeneous::{Homogeneous, Phase};
 
+use crate::accel::bvh::Bvh;
 use crate::bsdf::{Bsdf, Dielectric, RoughDielectric};
 use crate::core::{Ray, SurfaceHit, spawn_ray};
 use crate::scene::Scene;
@@ -169,14 +170,20 @@ pub struct Volumes {
     id: u64,
     world_ior: f32,
     by_material: Vec<Option<NestedVolume>>,
-    /// The direct shapes whose material is a nested volume.
-    shapes: Vec<u32>,
+    /// The direct shapes whose material is a nested volume, each with a BVH over its primitives
+    /// when it has many (for the coincident-surface search).
+    shapes: Vec<(u32, Option<Bvh>)>,
 }
 
 impl Volumes {
     /// Volumes of `by_material` (indexed by material id) in a world of index `world_ior`, whose
-    /// surfaces are the direct shapes `shapes`.
-    pub fn new(world_ior: f32, by_material: Vec<Option<NestedVolume>>, shapes: Vec<u32>) -> Self {
+    /// surfaces are the direct shapes `shapes` (each with a BVH over its primitives, or `None` for a
+    /// small shape: see [`crate::accel::Geometry::hits_on_shapes`]).
+    pub fn new(
+        world_ior: f32,
+        by_material: Vec<Option<NestedVolume>>,
+        shapes: Vec<(u32, Option<Bvh>)>,
+    ) -> Self {
         static NEXT: AtomicU64 = AtomicU64::new(0);
         Volumes {
             id: NEXT.fetch_add(1, Ordering::Relaxed),
@@ -258,31 +265,21 @@ impl Volumes {
         let w = coincident_window(hit);
         // Only the other volumes' shapes whose boxes hold the hit can have a surface there.
         let shapes = scene.geometry().shapes();
-        let mut candidates = [0u32; 8];
-        let mut n = 0;
-        let mut near = Vec::new();
-        for &s in &self.shapes {
-            let b = shapes[s as usize].bounds();
-            if s != hit.shape && (b.min - w).cmple(hit.p).all() && hit.p.cmple(b.max + w).all() {
-                candidates[n] = s;
-                n += 1;
-                if n == candidates.len() {
-                    scene.geometry().hits_on_shapes(
-                        ray,
-                        hit.t - w,
-                        hit.t + w,
-                        &candidates,
-                        &mut near,
-                    );
-                    n = 0;
-                }
+        let mut candidates: Vec<(u32, Option<&Bvh>)> = Vec::new();
+        for (s, index) in &self.shapes {
+            let b = shapes[*s as usize].bounds();
+            if *s != hit.shape && (b.min - w).cmple(hit.p).all() && hit.p.cmple(b.max + w).all() {
+                candidates.push((*s, index.as_ref()));
             }
         }
+        let mut near = Vec::new();
         scene
             .geometry()
-            .hits_on_shapes(ray, hit.t - w, hit.t + w, &candidates[..n], &mut near);
+            .hits_on_shapes(ray, hit.t - w, hit.t + w, &candidates, &mut near);
         for h in near {
-            if (h.shape, h.prim) == (hit.shape, hit.prim) {
+            // A shape's surface is crossed once at a point: a ray through an edge or a corner
+            // meets each of the triangles there, so the first found counts for its shape.
+            if h.shape == hit.shape || crossed.iter().any(|c| c.id.0 == h.shape) {
                 continue;
             }
             let volume = scene.material_id(&h);
@@ -316,7 +313,8 @@ impl Volumes {
                 break;
             };
             let nested = self.volume(scene.material_id(&hit)).is_some();
-            let again = skip.contains(&(hit.shape, hit.prim)) && hit.t < coincident_window(&hit);
+            let again =
+                skip.iter().any(|&(s, _)| s == hit.shape) && hit.t < coincident_window(&hit);
             if !nested || again {
                 r = spawn_ray(&hit, r.d);
                 continue;
@@ -426,7 +424,10 @@ impl PathMedia {
         ray: &Ray,
         hit: &SurfaceHit,
     ) -> AtSurface {
-        if self.just_crossed.contains(&(hit.shape, hit.prim)) && hit.t < coincident_window(hit) {
+        // The surfaces just crossed, met again at once by the ray going on (from the farthest of
+        // them, or through an edge shared by two of a shape's triangles): already counted.
+        if self.just_crossed.iter().any(|&(s, _)| s == hit.shape) && hit.t < coincident_window(hit)
+        {
             return AtSurface::Continue(*hit);
         }
         let (crossed, last) = volumes.crossed_at(scene, ray, hit);
