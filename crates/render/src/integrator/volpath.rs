@@ -251,7 +251,7 @@ pub(super) fn radiance(
         {
             stack.transmit(after);
             medium = nested.and_then(|v| v.medium(&stack.stack));
-        } else if nested.is_none() {
+        } else {
             medium = leaving(scene, &hit, wi, medium);
         }
         ray = spawn_ray(&from, wi);

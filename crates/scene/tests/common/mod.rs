@@ -2,6 +2,8 @@
 
 #![allow(dead_code)]
 
+pub mod bsdf_sphere;
+
 use std::path::PathBuf;
 
 /// The folder, next to the repository (from the main checkout: `../shared/real-scenes`).
