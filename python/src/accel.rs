@@ -31,29 +31,23 @@ fn vec3s(name: &str, a: &[f32]) -> PyResult<Vec<Vec3>> {
         .collect())
 }
 
-/// Runs `f(ray index)` for `n` rays into `out`, on `threads` workers (None: rayon's global pool; 1:
-/// this thread).
-fn for_rays<T: Send>(
-    n: usize,
+/// Calls `f(first ray, chunk of out)` over `out` cut into chunks of [`CHUNK`] rays, on `threads`
+/// workers (None: rayon's global pool; 1: this thread, in order).
+fn for_chunks<T: Send>(
     threads: Option<usize>,
     out: &mut [T],
-    f: impl Fn(usize) -> T + Sync,
+    f: impl Fn(usize, &mut [T]) + Sync,
 ) -> PyResult<()> {
     let work = |out: &mut [T]| {
         out.par_chunks_mut(CHUNK)
             .enumerate()
-            .for_each(|(c, chunk)| {
-                for (k, o) in chunk.iter_mut().enumerate() {
-                    *o = f(c * CHUNK + k);
-                }
-            })
+            .for_each(|(c, chunk)| f(c * CHUNK, chunk))
     };
-    debug_assert_eq!(out.len(), n);
     match threads {
         Some(0) => Err(PyValueError::new_err("threads must be at least 1")),
         Some(1) => {
-            for (k, o) in out.iter_mut().enumerate() {
-                *o = f(k);
+            for (c, chunk) in out.chunks_mut(CHUNK).enumerate() {
+                f(c * CHUNK, chunk);
             }
             Ok(())
         }
@@ -72,28 +66,37 @@ fn for_rays<T: Send>(
     }
 }
 
-/// The rays' origins, directions and per-ray t_max (one value for all, or one per ray).
-struct Rays {
-    o: Vec<Vec3>,
-    d: Vec<Vec3>,
-    t_max: Vec<f32>,
+/// The rays' origins, directions and t_max (one value for all, or one per ray), read in place from
+/// the numpy arrays (flat, three values per ray).
+struct Rays<'a> {
+    o: &'a [f32],
+    d: &'a [f32],
+    t_max: &'a [f32],
 }
 
-impl Rays {
-    fn new(origins: &[f32], directions: &[f32], t_max: &[f32]) -> PyResult<Rays> {
-        let (o, d) = (vec3s("origins", origins)?, vec3s("directions", directions)?);
-        if o.len() != d.len() {
+impl<'a> Rays<'a> {
+    fn new(origins: &'a [f32], directions: &'a [f32], t_max: &'a [f32]) -> PyResult<Rays<'a>> {
+        for (name, a) in [("origins", origins), ("directions", directions)] {
+            if !a.len().is_multiple_of(3) {
+                return Err(PyValueError::new_err(format!(
+                    "{name}: {} values are not whole 3-vectors",
+                    a.len()
+                )));
+            }
+        }
+        let n = origins.len() / 3;
+        if directions.len() != origins.len() {
             return Err(PyValueError::new_err(format!(
                 "origins and directions: {} and {} rays",
-                o.len(),
-                d.len()
+                n,
+                directions.len() / 3
             )));
         }
-        if t_max.len() != 1 && t_max.len() != o.len() {
+        if t_max.len() != 1 && t_max.len() != n {
             return Err(PyValueError::new_err(format!(
                 "t_max: {} values for {} rays (expected one, or one per ray)",
                 t_max.len(),
-                o.len()
+                n
             )));
         }
         for (name, a) in [
@@ -101,25 +104,38 @@ impl Rays {
             ("directions", directions),
             ("t_max", t_max),
         ] {
-            if a.iter().any(|x| x.is_nan()) {
+            // A fold rather than `any`: no early exit, so it vectorises (the check is a few
+            // milliseconds per million rays either way, but it runs on every call).
+            if a.iter().fold(false, |bad, x| bad | x.is_nan()) {
                 return Err(PyValueError::new_err(format!(
                     "{name} must not contain NaN"
                 )));
             }
         }
         Ok(Rays {
-            o,
-            d,
-            t_max: t_max.to_vec(),
+            o: origins,
+            d: directions,
+            t_max,
         })
     }
 
-    fn t_max(&self, k: usize) -> f32 {
-        if self.t_max.len() == 1 {
+    fn len(&self) -> usize {
+        self.o.len() / 3
+    }
+
+    /// Ray `k`: (origin, direction, t_max).
+    #[inline]
+    fn ray(&self, k: usize) -> (Vec3, Vec3, f32) {
+        let t = if self.t_max.len() == 1 {
             self.t_max[0]
         } else {
             self.t_max[k]
-        }
+        };
+        (
+            Vec3::from_slice(&self.o[3 * k..3 * k + 3]),
+            Vec3::from_slice(&self.d[3 * k..3 * k + 3]),
+            t,
+        )
     }
 }
 
@@ -177,24 +193,28 @@ impl PyAccelMesh {
         t_max: PyReadonlyArray1<'py, f32>,
         threads: Option<usize>,
     ) -> PyResult<HitArrays<'py>> {
-        let hits = self.cast(py, &origins, &directions, &t_max, threads, |a, o, d, t| {
-            a.intersect(o, d, t)
+        let rays = Rays::new(
+            origins.as_slice()?,
+            directions.as_slice()?,
+            t_max.as_slice()?,
+        )?;
+        // One record per ray, written in place by the workers, then split into the four arrays.
+        let mut hits = vec![(f32::INFINITY, -1i64, 0.0f32, 0.0f32); rays.len()];
+        py.detach(|| {
+            for_chunks(threads, &mut hits, |first, chunk| {
+                for (k, h) in chunk.iter_mut().enumerate() {
+                    let (o, d, t) = rays.ray(first + k);
+                    if let Some(hit) = self.accel.intersect(o, d, t) {
+                        *h = (hit.t, i64::from(hit.face), hit.u, hit.v);
+                    }
+                }
+            })
         })?;
-        let t: Vec<f32> = hits
-            .iter()
-            .map(|h| h.map_or(f32::INFINITY, |h| h.t))
-            .collect();
-        let face: Vec<i64> = hits
-            .iter()
-            .map(|h| h.map_or(-1, |h| i64::from(h.face)))
-            .collect();
-        let u: Vec<f32> = hits.iter().map(|h| h.map_or(0.0, |h| h.u)).collect();
-        let v: Vec<f32> = hits.iter().map(|h| h.map_or(0.0, |h| h.v)).collect();
         Ok((
-            PyArray1::from_vec(py, t),
-            PyArray1::from_vec(py, face),
-            PyArray1::from_vec(py, u),
-            PyArray1::from_vec(py, v),
+            PyArray1::from_iter(py, hits.iter().map(|h| h.0)),
+            PyArray1::from_iter(py, hits.iter().map(|h| h.1)),
+            PyArray1::from_iter(py, hits.iter().map(|h| h.2)),
+            PyArray1::from_iter(py, hits.iter().map(|h| h.3)),
         ))
     }
 
@@ -208,38 +228,21 @@ impl PyAccelMesh {
         t_max: PyReadonlyArray1<'py, f32>,
         threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyArray1<bool>>> {
-        let out = self.cast(py, &origins, &directions, &t_max, threads, |a, o, d, t| {
-            a.occluded(o, d, t)
-        })?;
-        Ok(PyArray1::from_vec(py, out))
-    }
-}
-
-impl PyAccelMesh {
-    /// `query(mesh, origin, direction, t_max)` for every ray, with the GIL released: the rays are
-    /// checked, then split across `threads` workers.
-    fn cast<T: Clone + Default + Send>(
-        &self,
-        py: Python<'_>,
-        origins: &PyReadonlyArray1<'_, f32>,
-        directions: &PyReadonlyArray1<'_, f32>,
-        t_max: &PyReadonlyArray1<'_, f32>,
-        threads: Option<usize>,
-        query: impl Fn(&TriangleAccel, Vec3, Vec3, f32) -> T + Sync,
-    ) -> PyResult<Vec<T>> {
         let rays = Rays::new(
             origins.as_slice()?,
             directions.as_slice()?,
             t_max.as_slice()?,
         )?;
-        let n = rays.o.len();
-        let mut out = vec![T::default(); n];
+        let mut out = vec![false; rays.len()];
         py.detach(|| {
-            for_rays(n, threads, &mut out, |k| {
-                query(&self.accel, rays.o[k], rays.d[k], rays.t_max(k))
+            for_chunks(threads, &mut out, |first, chunk| {
+                for (k, b) in chunk.iter_mut().enumerate() {
+                    let (o, d, t) = rays.ray(first + k);
+                    *b = self.accel.occluded(o, d, t);
+                }
             })
         })?;
-        Ok(out)
+        Ok(PyArray1::from_vec(py, out))
     }
 }
 

@@ -317,7 +317,10 @@ fn build_rec(
         first: base as u32,
         count: n as u32,
     };
-    if n == 1 {
+    if n <= PACKET as usize {
+        // The wide BVH makes every subtree of at most one packet's primitives a single leaf, whatever
+        // lies below it: splitting further would be wasted work (and reorders nothing that matters:
+        // ties between hits go to the lowest primitive id, whatever the order in a leaf).
         return leaf(bounds);
     }
 
@@ -331,11 +334,11 @@ fn build_rec(
             right,
         } => {
             let (lo, scale) = bin_params(cbounds, axis);
-            let m = partition(idx, |r| bin_index(r.c[axis], lo, scale) <= bin);
+            let (m, lc, rc) = partition(idx, |r| bin_index(r.c[axis], lo, scale) <= bin);
             if m == 0 || m == n {
                 (n / 2, None)
             } else {
-                (m, Some((left, right)))
+                (m, Some(((left, lc), (right, rc))))
             }
         }
     };
@@ -368,12 +371,12 @@ fn build_rec(
 enum Split {
     /// No split beats a leaf (or centroids coincide).
     Leaf,
-    /// Split after `bin` on `axis`; the two sides' bounds and centroid bounds.
+    /// Split after `bin` on `axis`; the two sides' bounds.
     Bin {
         axis: usize,
         bin: usize,
-        left: (Box3A, Box3A),
-        right: (Box3A, Box3A),
+        left: Box3A,
+        right: Box3A,
     },
 }
 
@@ -395,24 +398,23 @@ fn bin_index(c: f32, lo: f32, scale: f32) -> usize {
     (((c - lo) * scale) as usize).min(SAH_BINS - 1)
 }
 
+/// A SAH bin: the bounds of the primitives in it and their number (centroid bounds of the two sides
+/// are gathered by the partition instead, which touches every primitive once anyway).
 #[derive(Clone, Copy)]
 struct Bin {
     bounds: Box3A,
-    cbounds: Box3A,
     count: u32,
 }
 
 impl Bin {
     const EMPTY: Bin = Bin {
         bounds: Box3A::EMPTY,
-        cbounds: Box3A::EMPTY,
         count: 0,
     };
 
     #[inline(always)]
     fn add(&mut self, o: &Bin) {
         self.bounds = self.bounds.union(o.bounds);
-        self.cbounds = self.cbounds.union(o.cbounds);
         self.count += o.count;
     }
 }
@@ -432,7 +434,6 @@ fn find_split(idx: &[PrimRef], bounds: Box3A, cbounds: Box3A) -> Split {
             let bin = &mut bins[a][(f[a] as usize).min(SAH_BINS - 1)];
             bin.count += 1;
             bin.bounds = bin.bounds.union(b);
-            bin.cbounds = bin.cbounds.grow(c);
         }
     }
     let area = bounds.area();
@@ -471,27 +472,31 @@ fn find_split(idx: &[PrimRef], bounds: Box3A, cbounds: Box3A) -> Split {
         Split::Bin {
             axis: best.1,
             bin: best.2,
-            left: (l.bounds, l.cbounds),
-            right: (r.bounds, r.cbounds),
+            left: l.bounds,
+            right: r.bounds,
         }
     } else {
         Split::Leaf
     }
 }
 
-/// Reorder `v` so the elements satisfying `pred` come first; returns their count.
-fn partition<T>(v: &mut [T], mut pred: impl FnMut(&T) -> bool) -> usize {
+/// Reorder `v` so the references satisfying `pred` come first; returns their count and the centroid
+/// bounds of both sides.
+fn partition(v: &mut [PrimRef], mut pred: impl FnMut(&PrimRef) -> bool) -> (usize, Box3A, Box3A) {
+    let (mut lc, mut rc) = (Box3A::EMPTY, Box3A::EMPTY);
     let mut i = 0;
     let mut j = v.len();
     while i < j {
         if pred(&v[i]) {
+            lc = lc.grow(v[i].c);
             i += 1;
         } else {
             j -= 1;
+            rc = rc.grow(v[i].c);
             v.swap(i, j);
         }
     }
-    i
+    (i, lc, rc)
 }
 
 #[cfg(test)]

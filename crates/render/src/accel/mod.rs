@@ -1,5 +1,5 @@
 //! The scene's geometry: every shape's primitives (each triangle, each analytic shape) under one
-//! 4-wide [`WideBvh`], answering closest-hit and shadow (any-hit) queries.
+//! 8-wide [`WideBvh`], answering closest-hit and shadow (any-hit) queries.
 //!
 //! Primitive ids are global: shape 0's primitives first (a mesh's triangles in order, an analytic shape
 //! one id), then shape 1's, and so on. Triangle vertices are copied into the BVH's leaf packets, so a
@@ -14,6 +14,7 @@ use glam::Vec3;
 
 pub mod bvh;
 pub mod instance;
+mod pages;
 pub mod simd;
 pub mod triangles;
 pub mod wide;

@@ -35,11 +35,11 @@ pub const LEAF_TRIANGLES: usize = 4;
 /// Traversal stack size: the tree is at most as deep as the binary one (depth below 64) and each node
 /// pushes at most `WIDTH − 1` children.
 const STACK_SIZE: usize = (WIDTH - 1) * 64 + 1;
-/// Children per node: 4 or 8 (a multiple of the four SIMD lanes). 8 measured no faster than 4 with
-/// four-lane registers (CPU-time ratio to Embree 0.67 against 0.69 at 1M triangles), so 4.
-pub const WIDTH: usize = 4;
-/// Four-lane groups per node.
-const GROUPS: usize = WIDTH / 4;
+/// Children per node: 8 (a multiple of the four SIMD lanes; 4 works too). With huge pages, 8 children
+/// measured 12 % faster than 4 against Embree at 1M triangles (fewer levels, so fewer dependent cache
+/// misses per ray). Each node's boxes are tested as two groups of four lanes. (An eight-lane AVX box
+/// test measured no faster: `rustc` would not inline it into the AVX2 core, so it cost a call.)
+pub const WIDTH: usize = 8;
 const FAR_SCALE: f32 = 1.0 + 2.0 * gamma(3);
 /// `meta` bit of a leaf child.
 const LEAF: u32 = 1 << 31;
@@ -55,14 +55,15 @@ pub enum Prim {
     Other(u32),
 }
 
-/// A wide node: [`WIDTH`] child boxes in structure-of-arrays form (groups of four lanes, one SIMD
-/// register each) and the children. 128 bytes (two cache lines) for 4 children, 256 for 8.
+/// A wide node: [`WIDTH`] child boxes in structure-of-arrays form (one row of `WIDTH` lanes per bound:
+/// one 256-bit register, or two of four lanes) and the children. 128 bytes (two cache lines) for 4
+/// children, 256 for 8.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub struct Node {
-    /// `b[a][g][l]`: lower bound on axis `a` (0–2) and upper bound on axis `a − 3` (3–5) of child
-    /// `4g + l`. Unused children have the empty box (+∞ lower, −∞ upper), which no ray hits.
-    b: [[[f32; 4]; GROUPS]; 6],
+    /// `b[a][i]`: lower bound on axis `a` (0–2) and upper bound on axis `a − 3` (3–5) of child `i`.
+    /// Unused children have the empty box (+∞ lower, −∞ upper), which no ray hits.
+    b: [[f32; WIDTH]; 6],
     /// Interior child: its node index. Leaf child: its first packet.
     child: [u32; WIDTH],
     /// 0 for an interior child; for a leaf `LEAF | triangle packets | other packets << 16`.
@@ -71,10 +72,7 @@ pub struct Node {
 
 impl Node {
     fn empty() -> Node {
-        let (lo, hi) = (
-            [[f32::INFINITY; 4]; GROUPS],
-            [[f32::NEG_INFINITY; 4]; GROUPS],
-        );
+        let (lo, hi) = ([f32::INFINITY; WIDTH], [f32::NEG_INFINITY; WIDTH]);
         Node {
             b: [lo, lo, lo, hi, hi, hi],
             child: [0; WIDTH],
@@ -150,15 +148,15 @@ pub struct WideBvh {
 
 /// Per-ray constants of the box test.
 #[derive(Clone, Copy)]
-struct BoxRay<L> {
-    o: [L; 3],
-    inv: [L; 3],
+struct BoxRay {
+    o: [f32; 3],
+    inv: [f32; 3],
     /// Row of `Node::b` holding the near (`near[a]`) and far (`near[a] ± 3`) plane of axis `a`.
     near: [usize; 3],
     far: [usize; 3],
 }
 
-impl<L: Lanes> BoxRay<L> {
+impl BoxRay {
     #[inline(always)]
     fn new(ray: &Ray) -> Self {
         // Zero (or denormal) direction components would give 1/d = ±∞ and 0·∞ = NaN on slab
@@ -174,30 +172,24 @@ impl<L: Lanes> BoxRay<L> {
         let inv = [inv(ray.d.x), inv(ray.d.y), inv(ray.d.z)];
         let near: [usize; 3] = std::array::from_fn(|a| if inv[a] >= 0.0 { a } else { a + 3 });
         BoxRay {
-            o: [L::splat(ray.o.x), L::splat(ray.o.y), L::splat(ray.o.z)],
-            inv: inv.map(L::splat),
+            o: ray.o.to_array(),
+            inv,
             near,
             far: std::array::from_fn(|a| if near[a] == a { a + 3 } else { a }),
         }
     }
 
-    /// Children whose box is entered within `[0, t_max]` (bit mask), and the entry distances.
+    /// The children of group `g` (lanes `4g..4g + 4`) whose box is entered within `[0, t_max]` (bit
+    /// mask), and the entry distances, on four-lane registers.
     #[inline(always)]
-    fn hit(&self, n: &Node, t_max: f32) -> (u32, [f32; WIDTH]) {
-        let mut mask = 0;
-        let mut t_near = [0.0; WIDTH];
-        for g in 0..GROUPS {
-            let (m, t) = self.hit4(n, g, t_max);
-            mask |= m << (4 * g);
-            t_near[4 * g..4 * g + 4].copy_from_slice(&t.to_array());
-        }
-        (mask, t_near)
-    }
-
-    /// [`BoxRay::hit`] for the children of group `g`.
-    #[inline(always)]
-    fn hit4(&self, n: &Node, g: usize, t_max: f32) -> (u32, L) {
-        let t = |row: usize, a: usize| (L::load(&n.b[row][g]) - self.o[a]) * self.inv[a];
+    fn hit4<L: Lanes>(&self, n: &Node, g: usize, t_max: f32) -> (u32, L) {
+        let row = |r: usize| -> &[f32; 4] {
+            n.b[r][4 * g..4 * g + 4]
+                .try_into()
+                .expect("four lanes of a row")
+        };
+        let t =
+            |r: usize, a: usize| (L::load(row(r)) - L::splat(self.o[a])) * L::splat(self.inv[a]);
         let t_near = t(self.near[0], 0)
             .max(t(self.near[1], 1))
             .max(t(self.near[2], 2))
@@ -208,6 +200,30 @@ impl<L: Lanes> BoxRay<L> {
         // pbrt-v4: enlarge the far distance by 1 + 2γ(3) so rounding never culls a grazed box.
         let t_far = (t_far * L::splat(FAR_SCALE)).min(L::splat(t_max));
         (t_near.le(t_far).bits(), t_near)
+    }
+}
+
+/// How a node's [`WIDTH`] boxes are tested. Every implementation computes each lane with the same
+/// operations in the same order as [`BoxRay::hit4`], so all give the same bits.
+trait BoxTest {
+    /// Children whose box is entered within `[0, t_max]` (bit mask), and the entry distances.
+    fn hit(br: &BoxRay, n: &Node, t_max: f32) -> (u32, [f32; WIDTH]);
+}
+
+/// Boxes tested four lanes at a time on `L`.
+struct Groups<L>(std::marker::PhantomData<L>);
+
+impl<L: Lanes> BoxTest for Groups<L> {
+    #[inline(always)]
+    fn hit(br: &BoxRay, n: &Node, t_max: f32) -> (u32, [f32; WIDTH]) {
+        let mut mask = 0;
+        let mut t_near = [0.0; WIDTH];
+        for g in 0..WIDTH / 4 {
+            let (m, t) = br.hit4::<L>(n, g, t_max);
+            mask |= m << (4 * g);
+            t_near[4 * g..4 * g + 4].copy_from_slice(&t.to_array());
+        }
+        (mask, t_near)
     }
 }
 
@@ -304,7 +320,7 @@ struct Entry {
 impl WideBvh {
     /// Build over primitives given by their bounds (`prim(i)` says what primitive `i` is). The binary
     /// SAH build runs in parallel (feature `parallel`); the collapse is one linear pass.
-    pub fn build(bounds: &[Aabb], prim: impl Fn(u32) -> Prim) -> WideBvh {
+    pub fn build(bounds: &[Aabb], prim: impl Fn(u32) -> Prim + Sync) -> WideBvh {
         let centroids: Vec<Vec3> = bounds.iter().map(Aabb::centroid).collect();
         let bin = Bvh::build(bounds, &centroids);
         drop(centroids);
@@ -333,11 +349,22 @@ impl WideBvh {
             bounds: bin.bounds(),
             prims: bounds.len(),
         };
+        // The primitives in slot (leaf) order, gathered in one pass of independent loads (in parallel
+        // with the `parallel` feature), so that filling the leaves below reads them in order: gathered
+        // leaf by leaf, each load waited on its cache miss.
+        let slots = bin.prim_indices();
+        #[cfg(feature = "parallel")]
+        let ordered: Vec<Prim> = {
+            use rayon::prelude::*;
+            slots.par_iter().map(|&id| prim(id)).collect()
+        };
+        #[cfg(not(feature = "parallel"))]
+        let ordered: Vec<Prim> = slots.iter().map(|&id| prim(id)).collect();
         let ctx = Collapse {
             bin: &bin,
             first: &first,
             count: &count,
-            prim: &prim,
+            ordered: &ordered,
         };
         if bin.node(0).is_leaf() || count[0] as usize <= LEAF_TRIANGLES {
             // A root that is a leaf: one wide node with one leaf child.
@@ -346,22 +373,17 @@ impl WideBvh {
         } else {
             ctx.collapse(&mut w, 0);
         }
-        w.nodes.shrink_to_fit();
-        w.packets.shrink_to_fit();
+        // Huge pages: see `pages` (the copy is exact-size, so no shrink is needed).
+        w.nodes = super::pages::on_huge_pages(&w.nodes);
+        w.packets = super::pages::on_huge_pages(&w.packets);
         w
     }
 
-    fn set_child(
-        &mut self,
-        node: usize,
-        lane: usize,
-        ctx: &Collapse<impl Fn(u32) -> Prim>,
-        b: usize,
-    ) {
+    fn set_child(&mut self, node: usize, lane: usize, ctx: &Collapse, b: usize) {
         let bb = ctx.bin.node(b).bounds();
         for a in 0..3 {
-            self.nodes[node].b[a][lane / 4][lane % 4] = bb.min[a];
-            self.nodes[node].b[a + 3][lane / 4][lane % 4] = bb.max[a];
+            self.nodes[node].b[a][lane] = bb.min[a];
+            self.nodes[node].b[a + 3][lane] = bb.max[a];
         }
         let leaf = ctx.bin.node(b).is_leaf() || ctx.count[b] as usize <= LEAF_TRIANGLES;
         if leaf {
@@ -497,10 +519,11 @@ impl WideBvh {
                 target_arch = "x86_64",
                 all(target_arch = "x86", target_feature = "sse2")
             ))]
-            SimdPath::Sse2 | SimdPath::Avx2 | SimdPath::Avx512 => {
-                self.core::<ANY, super::simd::sse::Sse4, F>(ray, t_max, other)
-            }
-            _ => self.core::<ANY, Scalar4, F>(ray, t_max, other),
+            SimdPath::Sse2 | SimdPath::Avx2 | SimdPath::Avx512 => self
+                .core::<ANY, super::simd::sse::Sse4, Groups<super::simd::sse::Sse4>, F>(
+                    ray, t_max, other,
+                ),
+            _ => self.core::<ANY, Scalar4, Groups<Scalar4>, F>(ray, t_max, other),
         }
     }
 
@@ -533,7 +556,9 @@ impl WideBvh {
     where
         F: FnMut(u32, u32, &Ray, f32) -> Option<f32>,
     {
-        self.core::<ANY, super::simd::sse::Sse4, F>(ray, t_max, other)
+        self.core::<ANY, super::simd::sse::Sse4, Groups<super::simd::sse::Sse4>, F>(
+            ray, t_max, other,
+        )
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -542,12 +567,14 @@ impl WideBvh {
     where
         F: FnMut(u32, u32, &Ray, f32) -> Option<f32>,
     {
-        self.core::<ANY, super::simd::sse::Sse4, F>(ray, t_max, other)
+        self.core::<ANY, super::simd::sse::Sse4, Groups<super::simd::sse::Sse4>, F>(
+            ray, t_max, other,
+        )
     }
 
     /// The one traversal loop for closest and any hit. With `ANY` the first hit ends it.
     #[inline(always)]
-    fn core<const ANY: bool, L: Lanes, F>(
+    fn core<const ANY: bool, L: Lanes, B: BoxTest, F>(
         &self,
         ray: &Ray,
         t_max: f32,
@@ -558,7 +585,7 @@ impl WideBvh {
     {
         let nodes = &self.nodes[..];
         let packets = &self.packets[..];
-        let br = BoxRay::<L>::new(ray);
+        let br = BoxRay::new(ray);
         let tr = TriRay::<L>::new(&TriangleRay::new(ray));
         let mut best: Option<Found> = None;
         let mut best_t = t_max;
@@ -573,7 +600,7 @@ impl WideBvh {
         loop {
             if cur.meta == 0 {
                 let node = &nodes[cur.child as usize];
-                let (mask, t_near) = br.hit(node, best_t);
+                let (mask, t_near) = B::hit(&br, node, best_t);
                 if mask != 0 {
                     let entry = |i: usize, t: f32| Entry {
                         child: node.child[i],
@@ -698,14 +725,15 @@ impl WideBvh {
     }
 }
 
-struct Collapse<'a, P> {
+struct Collapse<'a> {
     bin: &'a Bvh,
     first: &'a [u32],
     count: &'a [u32],
-    prim: &'a P,
+    /// Primitive of each slot of `bin.prim_indices()`.
+    ordered: &'a [Prim],
 }
 
-impl<P: Fn(u32) -> Prim> Collapse<'_, P> {
+impl Collapse<'_> {
     /// Whether binary node `b` becomes a leaf.
     fn is_leaf(&self, b: usize) -> bool {
         self.bin.node(b).is_leaf() || self.count[b] as usize <= LEAF_TRIANGLES
@@ -740,12 +768,12 @@ impl<P: Fn(u32) -> Prim> Collapse<'_, P> {
 
     /// Packets of the leaf for binary node `b`: (triangle packets, other packets).
     fn leaf_packets(&self, w: &mut WideBvh, b: usize) -> (u32, u32) {
-        let slots = &self.bin.prim_indices()
-            [self.first[b] as usize..(self.first[b] + self.count[b]) as usize];
+        let range = self.first[b] as usize..(self.first[b] + self.count[b]) as usize;
+        let slots = &self.bin.prim_indices()[range.clone()];
         let mut tris: Vec<(u32, [Vec3; 3])> = Vec::new();
         let mut others: Vec<(u32, u32)> = Vec::new();
-        for &id in slots {
-            match (self.prim)(id) {
+        for (&id, &p) in slots.iter().zip(&self.ordered[range]) {
+            match p {
                 Prim::Triangle(v) => tris.push((id, v)),
                 Prim::Other(payload) => others.push((id, payload)),
             }
