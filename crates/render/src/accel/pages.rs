@@ -7,13 +7,12 @@
 //! `madvise(MADV_HUGEPAGE)` on the untouched allocation before it is filled. It is advice only: the
 //! contents, and so every result, are the same with or without it.
 
-/// A copy of `v` in a fresh allocation advised to use huge pages (the same elements, the same order).
-/// Arrays below 2 MiB, and systems other than Linux, get a plain copy.
-pub(crate) fn on_huge_pages<T: Copy>(v: &[T]) -> Vec<T> {
-    let mut out: Vec<T> = Vec::with_capacity(v.len());
-    advise_huge(out.as_mut_ptr().cast::<u8>(), std::mem::size_of_val(v));
-    out.extend_from_slice(v);
-    out
+/// An empty vector with room for `capacity` elements, its untouched allocation advised to use huge
+/// pages (allocations below 2 MiB, and systems other than Linux, get no advice).
+pub(crate) fn huge_vec<T>(capacity: usize) -> Vec<T> {
+    let mut v: Vec<T> = Vec::with_capacity(capacity);
+    advise_huge(v.as_mut_ptr().cast::<u8>(), capacity * size_of::<T>());
+    v
 }
 
 #[cfg(target_os = "linux")]

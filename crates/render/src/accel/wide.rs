@@ -343,12 +343,6 @@ impl WideBvh {
                 (first[i], count[i]) = (first[c], count[c] + count[c + 1]);
             }
         }
-        let mut w = WideBvh {
-            nodes: Vec::with_capacity(bounds.len() / 4 + 1),
-            packets: Vec::with_capacity(bounds.len() / 3 + 1),
-            bounds: bin.bounds(),
-            prims: bounds.len(),
-        };
         // The primitives in slot (leaf) order, gathered in one pass of independent loads (in parallel
         // with the `parallel` feature), so that filling the leaves below reads them in order: gathered
         // leaf by leaf, each load waited on its cache miss.
@@ -360,6 +354,37 @@ impl WideBvh {
         };
         #[cfg(not(feature = "parallel"))]
         let ordered: Vec<Prim> = slots.iter().map(|&id| prim(id)).collect();
+        // Exact room for the packets, and a bound on the nodes (one per binary node the collapse
+        // opens a wide node at), allocated once on huge pages (see `pages`): no copy, no regrowth.
+        let is_leaf = |b: usize| bin.node(b).is_leaf() || count[b] as usize <= LEAF_TRIANGLES;
+        let leaf_packets = |b: usize| {
+            let range = first[b] as usize..(first[b] + count[b]) as usize;
+            let others = ordered[range]
+                .iter()
+                .filter(|p| matches!(p, Prim::Other(_)))
+                .count();
+            (count[b] as usize - others).div_ceil(4) + others.div_ceil(4)
+        };
+        let (mut node_bound, mut packet_count) = (1, 0);
+        if is_leaf(0) {
+            packet_count = leaf_packets(0);
+        } else {
+            for b in (0..n).filter(|&b| b != 1 && !is_leaf(b)) {
+                node_bound += 1;
+                let c = bin.node(b).offset as usize;
+                packet_count += [c, c + 1]
+                    .into_iter()
+                    .filter(|&c| is_leaf(c))
+                    .map(leaf_packets)
+                    .sum::<usize>();
+            }
+        }
+        let mut w = WideBvh {
+            nodes: super::pages::huge_vec(node_bound),
+            packets: super::pages::huge_vec(packet_count),
+            bounds: bin.bounds(),
+            prims: bounds.len(),
+        };
         let ctx = Collapse {
             bin: &bin,
             first: &first,
@@ -373,9 +398,8 @@ impl WideBvh {
         } else {
             ctx.collapse(&mut w, 0);
         }
-        // Huge pages: see `pages` (the copy is exact-size, so no shrink is needed).
-        w.nodes = super::pages::on_huge_pages(&w.nodes);
-        w.packets = super::pages::on_huge_pages(&w.packets);
+        debug_assert_eq!(w.packets.len(), packet_count);
+        w.nodes.shrink_to_fit();
         w
     }
 
