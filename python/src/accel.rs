@@ -4,7 +4,7 @@
 //! rayon's threads (or none: `threads=1` runs on the calling thread).
 
 use glam::Vec3;
-use numpy::{PyArray1, PyReadonlyArray1};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rayon::prelude::*;
@@ -31,24 +31,13 @@ fn vec3s(name: &str, a: &[f32]) -> PyResult<Vec<Vec3>> {
         .collect())
 }
 
-/// Calls `f(first ray, chunk of out)` over `out` cut into chunks of [`CHUNK`] rays, on `threads`
-/// workers (None: rayon's global pool; 1: this thread, in order).
-fn for_chunks<T: Send>(
-    threads: Option<usize>,
-    out: &mut [T],
-    f: impl Fn(usize, &mut [T]) + Sync,
-) -> PyResult<()> {
-    let work = |out: &mut [T]| {
-        out.par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, chunk)| f(c * CHUNK, chunk))
-    };
+/// Runs `work(parallel)` on `threads` workers: `work(true)` splits its rays across rayon's global
+/// pool (None) or a pool of `t` threads; `threads=1` runs `work(false)` on this thread, in order.
+fn on_threads(threads: Option<usize>, work: impl FnOnce(bool) + Send) -> PyResult<()> {
     match threads {
         Some(0) => Err(PyValueError::new_err("threads must be at least 1")),
         Some(1) => {
-            for (c, chunk) in out.chunks_mut(CHUNK).enumerate() {
-                f(c * CHUNK, chunk);
-            }
+            work(false);
             Ok(())
         }
         Some(t) => {
@@ -56,11 +45,11 @@ fn for_chunks<T: Send>(
                 .num_threads(t)
                 .build()
                 .map_err(|e| PyValueError::new_err(format!("threads: {e}")))?;
-            pool.install(|| work(out));
+            pool.install(|| work(true));
             Ok(())
         }
         None => {
-            work(out);
+            work(true);
             Ok(())
         }
     }
@@ -198,24 +187,51 @@ impl PyAccelMesh {
             directions.as_slice()?,
             t_max.as_slice()?,
         )?;
-        // One record per ray, written in place by the workers, then split into the four arrays.
-        let mut hits = vec![(f32::INFINITY, -1i64, 0.0f32, 0.0f32); rays.len()];
+        let n = rays.len();
+        // The four result arrays, written in place by the workers (no intermediate copy).
+        let (t_arr, face_arr) = (
+            PyArray1::<f32>::zeros(py, n, false),
+            PyArray1::<i64>::zeros(py, n, false),
+        );
+        let (u_arr, v_arr) = (
+            PyArray1::<f32>::zeros(py, n, false),
+            PyArray1::<f32>::zeros(py, n, false),
+        );
+        // SAFETY: the arrays were just created here, are contiguous, and nothing else refers to them
+        // until they are returned.
+        let (t, face, u, v) = unsafe {
+            (
+                t_arr.as_slice_mut()?,
+                face_arr.as_slice_mut()?,
+                u_arr.as_slice_mut()?,
+                v_arr.as_slice_mut()?,
+            )
+        };
+        let accel = &self.accel;
+        let fill = |first: usize, t: &mut [f32], face: &mut [i64], u: &mut [f32], v: &mut [f32]| {
+            for k in 0..t.len() {
+                let (o, d, t_max) = rays.ray(first + k);
+                (t[k], face[k], u[k], v[k]) = match accel.intersect(o, d, t_max) {
+                    Some(h) => (h.t, i64::from(h.face), h.u, h.v),
+                    None => (f32::INFINITY, -1, 0.0, 0.0),
+                };
+            }
+        };
         py.detach(|| {
-            for_chunks(threads, &mut hits, |first, chunk| {
-                for (k, h) in chunk.iter_mut().enumerate() {
-                    let (o, d, t) = rays.ray(first + k);
-                    if let Some(hit) = self.accel.intersect(o, d, t) {
-                        *h = (hit.t, i64::from(hit.face), hit.u, hit.v);
-                    }
+            on_threads(threads, |parallel| {
+                if parallel {
+                    t.par_chunks_mut(CHUNK)
+                        .zip(face.par_chunks_mut(CHUNK))
+                        .zip(u.par_chunks_mut(CHUNK))
+                        .zip(v.par_chunks_mut(CHUNK))
+                        .enumerate()
+                        .for_each(|(c, (((t, face), u), v))| fill(c * CHUNK, t, face, u, v));
+                } else {
+                    fill(0, t, face, u, v);
                 }
             })
         })?;
-        Ok((
-            PyArray1::from_iter(py, hits.iter().map(|h| h.0)),
-            PyArray1::from_iter(py, hits.iter().map(|h| h.1)),
-            PyArray1::from_iter(py, hits.iter().map(|h| h.2)),
-            PyArray1::from_iter(py, hits.iter().map(|h| h.3)),
-        ))
+        Ok((t_arr, face_arr, u_arr, v_arr))
     }
 
     /// Whether each ray is blocked before its t_max.
@@ -234,11 +250,21 @@ impl PyAccelMesh {
             t_max.as_slice()?,
         )?;
         let mut out = vec![false; rays.len()];
+        let accel = &self.accel;
+        let fill = |first: usize, out: &mut [bool]| {
+            for (k, b) in out.iter_mut().enumerate() {
+                let (o, d, t) = rays.ray(first + k);
+                *b = accel.occluded(o, d, t);
+            }
+        };
         py.detach(|| {
-            for_chunks(threads, &mut out, |first, chunk| {
-                for (k, b) in chunk.iter_mut().enumerate() {
-                    let (o, d, t) = rays.ray(first + k);
-                    *b = self.accel.occluded(o, d, t);
+            on_threads(threads, |parallel| {
+                if parallel {
+                    out.par_chunks_mut(CHUNK)
+                        .enumerate()
+                        .for_each(|(c, chunk)| fill(c * CHUNK, chunk));
+                } else {
+                    fill(0, &mut out);
                 }
             })
         })?;

@@ -203,28 +203,62 @@ impl BoxRay {
     }
 }
 
-/// How a node's [`WIDTH`] boxes are tested. Every implementation computes each lane with the same
-/// operations in the same order as [`BoxRay::hit4`], so all give the same bits.
-trait BoxTest {
-    /// Children whose box is entered within `[0, t_max]` (bit mask), and the entry distances.
-    fn hit(br: &BoxRay, n: &Node, t_max: f32) -> (u32, [f32; WIDTH]);
+/// A node's boxes tested four lanes at a time on `L` (the portable and SSE2 paths): children whose
+/// box is entered within `[0, t_max]` (bit mask), and the entry distances.
+#[inline(always)]
+fn hit_groups<L: Lanes>(br: &BoxRay, n: &Node, t_max: f32) -> (u32, [f32; WIDTH]) {
+    let mut mask = 0;
+    let mut t_near = [0.0; WIDTH];
+    for g in 0..WIDTH / 4 {
+        let (m, t) = br.hit4::<L>(n, g, t_max);
+        mask |= m << (4 * g);
+        t_near[4 * g..4 * g + 4].copy_from_slice(&t.to_array());
+    }
+    (mask, t_near)
 }
 
-/// Boxes tested four lanes at a time on `L`.
-struct Groups<L>(std::marker::PhantomData<L>);
-
-impl<L: Lanes> BoxTest for Groups<L> {
-    #[inline(always)]
-    fn hit(br: &BoxRay, n: &Node, t_max: f32) -> (u32, [f32; WIDTH]) {
-        let mut mask = 0;
-        let mut t_near = [0.0; WIDTH];
-        for g in 0..WIDTH / 4 {
-            let (m, t) = br.hit4::<L>(n, g, t_max);
-            mask |= m << (4 * g);
-            t_near[4 * g..4 * g + 4].copy_from_slice(&t.to_array());
+/// [`hit_groups`] on all eight lanes at once, in 256-bit AVX registers: lane for lane the same IEEE
+/// operations (`vsubps`, `vmulps`, `vmaxps`, `vminps`, an ordered less-or-equal `vcmpps`) as the
+/// four-lane instructions, so the same bits. A macro, expanded inside the closures that the
+/// AVX2-/AVX-512-compiled cores define (closures inherit their function's target features): as a
+/// function of its own, `#[target_feature]` would forbid `#[inline(always)]`, and the call cost more
+/// than the second four-lane group it saves.
+#[cfg(target_arch = "x86_64")]
+macro_rules! hit8_avx {
+    ($br:expr, $n:expr, $t_max:expr) => {{
+        use std::arch::x86_64::*;
+        const { assert!(WIDTH == 8) };
+        let (br, n, t_max): (&BoxRay, &Node, f32) = ($br, $n, $t_max);
+        // SAFETY: only expanded in code compiled with AVX enabled, run after detecting it; each row
+        // is eight f32s, loaded and stored unaligned.
+        unsafe {
+            let t = |r: usize, a: usize| {
+                _mm256_mul_ps(
+                    _mm256_sub_ps(_mm256_loadu_ps(n.b[r].as_ptr()), _mm256_set1_ps(br.o[a])),
+                    _mm256_set1_ps(br.inv[a]),
+                )
+            };
+            let t_near = _mm256_max_ps(
+                _mm256_max_ps(
+                    _mm256_max_ps(t(br.near[0], 0), t(br.near[1], 1)),
+                    t(br.near[2], 2),
+                ),
+                _mm256_setzero_ps(),
+            );
+            let t_far = _mm256_min_ps(
+                _mm256_min_ps(t(br.far[0], 0), t(br.far[1], 1)),
+                t(br.far[2], 2),
+            );
+            let t_far = _mm256_min_ps(
+                _mm256_mul_ps(t_far, _mm256_set1_ps(FAR_SCALE)),
+                _mm256_set1_ps(t_max),
+            );
+            let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(t_near, t_far)) as u32;
+            let mut out = [0.0f32; WIDTH];
+            _mm256_storeu_ps(out.as_mut_ptr(), t_near);
+            (mask, out)
         }
-        (mask, t_near)
-    }
+    }};
 }
 
 /// Per-ray constants of the packet triangle test: [`TriangleRay`] with the permutation applied to the
@@ -544,10 +578,13 @@ impl WideBvh {
                 all(target_arch = "x86", target_feature = "sse2")
             ))]
             SimdPath::Sse2 | SimdPath::Avx2 | SimdPath::Avx512 => self
-                .core::<ANY, super::simd::sse::Sse4, Groups<super::simd::sse::Sse4>, F>(
-                    ray, t_max, other,
+                .core::<ANY, super::simd::sse::Sse4, F>(
+                    ray,
+                    t_max,
+                    other,
+                    hit_groups::<super::simd::sse::Sse4>,
                 ),
-            _ => self.core::<ANY, Scalar4, Groups<Scalar4>, F>(ray, t_max, other),
+            _ => self.core::<ANY, Scalar4, F>(ray, t_max, other, hit_groups::<Scalar4>),
         }
     }
 
@@ -580,9 +617,9 @@ impl WideBvh {
     where
         F: FnMut(u32, u32, &Ray, f32) -> Option<f32>,
     {
-        self.core::<ANY, super::simd::sse::Sse4, Groups<super::simd::sse::Sse4>, F>(
-            ray, t_max, other,
-        )
+        self.core::<ANY, super::simd::sse::Sse4, F>(ray, t_max, other, |br, n, t| {
+            hit8_avx!(br, n, t)
+        })
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -591,18 +628,19 @@ impl WideBvh {
     where
         F: FnMut(u32, u32, &Ray, f32) -> Option<f32>,
     {
-        self.core::<ANY, super::simd::sse::Sse4, Groups<super::simd::sse::Sse4>, F>(
-            ray, t_max, other,
-        )
+        self.core::<ANY, super::simd::sse::Sse4, F>(ray, t_max, other, |br, n, t| {
+            hit8_avx!(br, n, t)
+        })
     }
 
     /// The one traversal loop for closest and any hit. With `ANY` the first hit ends it.
     #[inline(always)]
-    fn core<const ANY: bool, L: Lanes, B: BoxTest, F>(
+    fn core<const ANY: bool, L: Lanes, F>(
         &self,
         ray: &Ray,
         t_max: f32,
         mut other: F,
+        hit: impl Fn(&BoxRay, &Node, f32) -> (u32, [f32; WIDTH]),
     ) -> Option<Found>
     where
         F: FnMut(u32, u32, &Ray, f32) -> Option<f32>,
@@ -624,7 +662,7 @@ impl WideBvh {
         loop {
             if cur.meta == 0 {
                 let node = &nodes[cur.child as usize];
-                let (mask, t_near) = B::hit(&br, node, best_t);
+                let (mask, t_near) = hit(&br, node, best_t);
                 if mask != 0 {
                     let entry = |i: usize, t: f32| Entry {
                         child: node.child[i],
