@@ -3,6 +3,8 @@
 //! `uint32` arrays; this side checks again (never a crash), releases the GIL and splits the rays across
 //! rayon's threads (or none: `threads=1` runs on the calling thread).
 
+use std::sync::{Arc, Mutex};
+
 use glam::Vec3;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
@@ -41,11 +43,7 @@ fn on_threads(threads: Option<usize>, work: impl FnOnce(bool) + Send) -> PyResul
             Ok(())
         }
         Some(t) => {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(t)
-                .build()
-                .map_err(|e| PyValueError::new_err(format!("threads: {e}")))?;
-            pool.install(|| work(true));
+            pool(t)?.install(|| work(true));
             Ok(())
         }
         None => {
@@ -53,6 +51,24 @@ fn on_threads(threads: Option<usize>, work: impl FnOnce(bool) + Send) -> PyResul
             Ok(())
         }
     }
+}
+
+/// The thread pool of `t` workers, built on first use and kept: starting threads on every call
+/// would cost more than a small batch of rays.
+fn pool(t: usize) -> PyResult<Arc<rayon::ThreadPool>> {
+    static POOLS: Mutex<Vec<(usize, Arc<rayon::ThreadPool>)>> = Mutex::new(Vec::new());
+    let mut pools = POOLS.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, p)) = pools.iter().find(|(n, _)| *n == t) {
+        return Ok(Arc::clone(p));
+    }
+    let p = Arc::new(
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map_err(|e| PyValueError::new_err(format!("threads: {e}")))?,
+    );
+    pools.push((t, Arc::clone(&p)));
+    Ok(p)
 }
 
 /// The rays' origins, directions and t_max (one value for all, or one per ray), read in place from
