@@ -1,5 +1,5 @@
 //! The binary bounding volume hierarchy the wide BVH is collapsed from ([`super::wide`]), built with a
-//! binned surface-area heuristic over primitive bounds and centroids only.
+//! binned surface-area heuristic over primitive bounds only (split by box centres).
 //!
 //! * **Build**: top-down, binned SAH (Wald 2007; pbrt-v4 §7.3.2) with [`SAH_BINS`] bins on all three
 //!   axes, leaf/split decided by the SAH cost, at most [`MAX_LEAF_PRIMS`] primitives per leaf. Large
@@ -9,7 +9,7 @@
 //!   cache line, so each traversal step costs one cache miss; a leaf names a range of the primitive
 //!   index array; a subtree's primitives are one contiguous range of it.
 
-use glam::{Vec3, Vec3A};
+use glam::{Vec3, Vec3A, Vec4};
 
 use crate::core::Aabb;
 
@@ -21,8 +21,16 @@ fn join<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
     (a(), b())
 }
 
-/// Number of SAH bins per axis.
+/// Number of SAH bins per axis (at most: see [`bin_count`]).
 pub const SAH_BINS: usize = 16;
+
+/// SAH bins per axis for a node of `n` primitives: fewer for small nodes, as Embree's binner
+/// (4 + n/20), where sixteen bins mostly stay empty and sweeping them would cost more than binning
+/// the primitives.
+#[inline]
+fn bin_count(n: usize) -> usize {
+    (4 + n / 20).min(SAH_BINS)
+}
 /// Largest leaf the builder makes (unless primitives cannot be separated at all).
 pub const MAX_LEAF_PRIMS: usize = 8;
 /// Relative cost of one node traversal step against one leaf packet test. Leaves are costed in
@@ -128,14 +136,52 @@ impl Box3A {
     }
 }
 
-/// A primitive reference as the builder moves it: bounds, centroid and id together, so partitioning
-/// moves the data and every pass reads memory in order (an index array would make each pass gather
-/// scattered bounds, one cache miss per primitive per level). 64 bytes.
+/// A primitive reference as the builder moves it: bounds and id together, so partitioning moves the
+/// data and every pass reads memory in order (an index array would make each pass gather scattered
+/// bounds, one cache miss per primitive per level). 32 bytes, as Embree's: the id rides in the lower
+/// corner's fourth lane and the centroid is not stored but summed from the corners (twice the box
+/// centre, which bins exactly as the centre does: scaling by two is exact), halving the memory every
+/// binning and partition pass streams through.
 #[derive(Clone, Copy)]
+#[repr(C, align(32))]
 struct PrimRef {
-    b: Box3A,
-    c: Vec3A,
-    id: u32,
+    min: Vec4,
+    max: Vec4,
+}
+
+/// Added to the id's bits in the fourth lane so that it reads as a normal float for every id below
+/// about 2·10⁹: arithmetic on that lane (the centroid sum) then never meets a denormal, which costs a
+/// microcode assist on some CPUs. Decoding subtracts it again (wrapping: exact for every `u32`).
+const ID_BIAS: u32 = 0x0080_0000;
+
+impl PrimRef {
+    #[inline(always)]
+    fn new(b: &Aabb, id: u32) -> PrimRef {
+        PrimRef {
+            min: b.min.extend(f32::from_bits(id.wrapping_add(ID_BIAS))),
+            max: b.max.extend(0.0),
+        }
+    }
+
+    /// The bounds (the fourth lanes are ignored by everything that reads a [`Box3A`]).
+    #[inline(always)]
+    fn b(&self) -> Box3A {
+        Box3A {
+            min: Vec3A::from_vec4(self.min),
+            max: Vec3A::from_vec4(self.max),
+        }
+    }
+
+    /// Twice the box centre: the builder bins and splits by this.
+    #[inline(always)]
+    fn c(&self) -> Vec3A {
+        Vec3A::from_vec4(self.min + self.max)
+    }
+
+    #[inline(always)]
+    fn id(&self) -> u32 {
+        self.min.w.to_bits().wrapping_sub(ID_BIAS)
+    }
 }
 
 enum TmpNode {
@@ -159,37 +205,27 @@ impl TmpNode {
 }
 
 impl Bvh {
-    /// Build over primitives given by their bounds and centroids (same length). Primitive `i` is
+    /// Build over primitives given by their bounds, split by the boxes' centres. Primitive `i` is
     /// reported to traversal closures as id `i`.
     ///
     /// # Panics
-    /// If the slices differ in length or hold more than `u32::MAX` primitives (a programming error:
+    /// If there are more than `u32::MAX` primitives (a programming error:
     /// [`crate::accel::Geometry::new`] checks the count first).
-    pub fn build(bounds: &[Aabb], centroids: &[Vec3]) -> Bvh {
-        assert_eq!(
-            bounds.len(),
-            centroids.len(),
-            "bounds and centroids differ in length"
-        );
+    pub fn build(bounds: &[Aabb]) -> Bvh {
         assert!(bounds.len() <= u32::MAX as usize, "too many primitives");
         if bounds.is_empty() {
             return Bvh::default();
         }
-        let mut refs: Vec<PrimRef> = bounds
-            .iter()
-            .zip(centroids)
-            .enumerate()
-            .map(|(i, (b, &c))| PrimRef {
-                b: Box3A {
-                    min: b.min.into(),
-                    max: b.max.into(),
-                },
-                c: c.into(),
-                id: i as u32,
-            })
-            .collect();
+        // On huge pages (see `super::pages`): tens of megabytes, written once and partitioned in place.
+        let mut refs: Vec<PrimRef> = super::pages::huge_vec(bounds.len());
+        refs.extend(
+            bounds
+                .iter()
+                .enumerate()
+                .map(|(i, b)| PrimRef::new(b, i as u32)),
+        );
         let root = build_rec(&mut refs, 0, 0, None);
-        let prim_indices: Vec<u32> = refs.iter().map(|r| r.id).collect();
+        let prim_indices: Vec<u32> = refs.iter().map(PrimRef::id).collect();
         drop(refs);
         let mut pairs = Vec::with_capacity(bounds.len() / 2 + 1);
         pairs.push(NodePair([placeholder(); 2]));
@@ -296,8 +332,8 @@ fn range_bounds(refs: &[PrimRef]) -> (Box3A, Box3A) {
     let mut bounds = Box3A::EMPTY;
     let mut cbounds = Box3A::EMPTY;
     for r in refs {
-        bounds = bounds.union(r.b);
-        cbounds = cbounds.grow(r.c);
+        bounds = bounds.union(r.b());
+        cbounds = cbounds.grow(r.c());
     }
     (bounds, cbounds)
 }
@@ -333,8 +369,9 @@ fn build_rec(
             left,
             right,
         } => {
-            let (lo, scale) = bin_params(cbounds, axis);
-            let (m, lc, rc) = partition(idx, |r| bin_index(r.c[axis], lo, scale) <= bin);
+            let nb = bin_count(n);
+            let (lo, scale) = bin_params(cbounds, axis, nb);
+            let (m, lc, rc) = partition(idx, |r| bin_index(r.c()[axis], lo, scale, nb) <= bin);
             if m == 0 || m == n {
                 (n / 2, None)
             } else {
@@ -381,11 +418,11 @@ enum Split {
 }
 
 #[inline]
-fn bin_params(cbounds: Box3A, axis: usize) -> (f32, f32) {
+fn bin_params(cbounds: Box3A, axis: usize, nb: usize) -> (f32, f32) {
     let lo = cbounds.min[axis];
     let extent = cbounds.max[axis] - lo;
     let scale = if extent > 0.0 {
-        SAH_BINS as f32 / extent
+        nb as f32 / extent
     } else {
         0.0
     };
@@ -393,9 +430,39 @@ fn bin_params(cbounds: Box3A, axis: usize) -> (f32, f32) {
 }
 
 #[inline(always)]
-fn bin_index(c: f32, lo: f32, scale: f32) -> usize {
-    // `as usize` saturates (NaN → 0), so this never indexes out of range.
-    (((c - lo) * scale) as usize).min(SAH_BINS - 1)
+fn bin_index(c: f32, lo: f32, scale: f32, nb: usize) -> usize {
+    clamp_bin((c - lo) * scale, nb)
+}
+
+/// Truncates a bin coordinate to a bin, clamped to `0..nb` (NaN → 0): clamped in float first so that
+/// the conversion needs no range checks (a saturating `as usize` costs a dozen instructions).
+#[inline(always)]
+fn clamp_bin(f: f32, nb: usize) -> usize {
+    // `f32::max` returns the other operand for NaN.
+    let f = f.max(0.0).min((nb - 1) as f32);
+    // SAFETY: `f` is finite and in 0..=nb-1 (at most SAH_BINS - 1), so it fits.
+    unsafe { f.to_int_unchecked::<u32>() as usize }
+}
+
+/// [`clamp_bin`] of the three lanes at once (the same bins; one SIMD conversion on x86).
+#[inline(always)]
+fn clamp_bins(f: Vec3A, nb: usize) -> [usize; 3] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86-64 baseline. `maxps` returns its second operand when either is
+        // NaN, so NaN → 0 as in `clamp_bin`; then min, then truncation: the same integers.
+        let i: [i32; 4] = unsafe {
+            let v = _mm_max_ps(__m128::from(f), _mm_setzero_ps());
+            let v = _mm_min_ps(v, _mm_set1_ps((nb - 1) as f32));
+            std::mem::transmute(_mm_cvttps_epi32(v))
+        };
+        [i[0] as usize, i[1] as usize, i[2] as usize]
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        [clamp_bin(f.x, nb), clamp_bin(f.y, nb), clamp_bin(f.z, nb)]
+    }
 }
 
 /// A SAH bin: the bounds of the primitives in it and their number (centroid bounds of the two sides
@@ -422,16 +489,17 @@ impl Bin {
 fn find_split(idx: &[PrimRef], bounds: Box3A, cbounds: Box3A) -> Split {
     let n = idx.len();
     let mut bins = [[Bin::EMPTY; SAH_BINS]; 3];
-    let params = [0, 1, 2].map(|a| bin_params(cbounds, a));
+    let nb = bin_count(n);
+    let params = [0, 1, 2].map(|a| bin_params(cbounds, a, nb));
     let lo = Vec3A::new(params[0].0, params[1].0, params[2].0);
     let scale = Vec3A::new(params[0].1, params[1].1, params[2].1);
     for r in idx {
-        let (c, b) = (r.c, r.b);
+        let (c, b) = (r.c(), r.b());
         // The same arithmetic as `bin_index`, three axes at once (axes of zero extent all land in
         // bin 0 and are not evaluated).
-        let f = (c - lo) * scale;
+        let f = clamp_bins((c - lo) * scale, nb);
         for a in 0..3 {
-            let bin = &mut bins[a][(f[a] as usize).min(SAH_BINS - 1)];
+            let bin = &mut bins[a][f[a]];
             bin.count += 1;
             bin.bounds = bin.bounds.union(b);
         }
@@ -446,12 +514,12 @@ fn find_split(idx: &[PrimRef], bounds: Box3A, cbounds: Box3A) -> Split {
         // Right-to-left sweep: cost contributions of the right side for splits after bin i.
         let mut right_cost = [0.0f32; SAH_BINS];
         let mut acc = Bin::EMPTY;
-        for i in (1..SAH_BINS).rev() {
+        for i in (1..nb).rev() {
             acc.add(&bins[i]);
             right_cost[i - 1] = blocks(acc.count) * acc.bounds.area();
         }
         let mut acc = Bin::EMPTY;
-        for i in 0..SAH_BINS - 1 {
+        for i in 0..nb - 1 {
             acc.add(&bins[i]);
             if acc.count == 0 || acc.count as usize == n {
                 continue;
@@ -488,11 +556,11 @@ fn partition(v: &mut [PrimRef], mut pred: impl FnMut(&PrimRef) -> bool) -> (usiz
     let mut j = v.len();
     while i < j {
         if pred(&v[i]) {
-            lc = lc.grow(v[i].c);
+            lc = lc.grow(v[i].c());
             i += 1;
         } else {
             j -= 1;
-            rc = rc.grow(v[i].c);
+            rc = rc.grow(v[i].c());
             v.swap(i, j);
         }
     }
@@ -512,8 +580,7 @@ mod tests {
                 Aabb::from_corners(c - 0.5, c + 0.5)
             })
             .collect();
-        let cents: Vec<Vec3> = bounds.iter().map(Aabb::centroid).collect();
-        let bvh = Bvh::build(&bounds, &cents);
+        let bvh = Bvh::build(&bounds);
         assert_eq!(bvh.prim_indices().len(), 100);
         let mut seen = vec![0; 100];
         for n in bvh.nodes().filter(|n| n.is_leaf()) {
@@ -532,8 +599,7 @@ mod tests {
     #[test]
     fn coincident_primitives_terminate() {
         let b = vec![Aabb::from_corners(Vec3::ZERO, Vec3::ONE); 1000];
-        let c = vec![Vec3::splat(0.5); 1000];
-        let bvh = Bvh::build(&b, &c);
+        let bvh = Bvh::build(&b);
         assert!(
             bvh.nodes()
                 .all(|n| !n.is_leaf() || n.count as usize <= MAX_LEAF_PRIMS)

@@ -320,8 +320,7 @@ impl Geometry {
         let bounds: Vec<Aabb> = (0..shape.primitive_count())
             .map(|i| shape.primitive_bounds(i))
             .collect();
-        let centroids: Vec<Vec3> = bounds.iter().map(Aabb::centroid).collect();
-        Bvh::build(&bounds, &centroids)
+        Bvh::build(&bounds)
     }
 
     /// Every primitive straight from the shapes, in id order.

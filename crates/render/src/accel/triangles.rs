@@ -35,6 +35,14 @@ pub struct TriangleAccel {
     bvh: WideBvh,
 }
 
+/// What is wrong with a face.
+enum FaceError {
+    /// A vertex index out of range.
+    Index(u32),
+    /// Zero (or non-finite) area.
+    ZeroArea,
+}
+
 impl TriangleAccel {
     /// Builds over `faces` (vertex indices) of `vertices`. Errors name what is wrong: a vertex that is
     /// not finite, an index out of range, a face of zero area (Embree would silently never hit it).
@@ -53,28 +61,50 @@ impl TriangleAccel {
                 "fewer than 2³¹ faces",
             ));
         }
-        let mut tris = Vec::with_capacity(faces.len());
-        for (f, face) in faces.iter().enumerate() {
+        // Each face checked on its own (in parallel with the `parallel` feature); the first bad face, in
+        // face order, is then looked for only when there is one.
+        let check = |face: &[u32; 3]| -> Result<Aabb, FaceError> {
             if let Some(&bad) = face.iter().find(|&&i| i as usize >= vertices.len()) {
-                return Err(RenderError::invalid(
-                    format!("faces[{f}]"),
-                    bad,
-                    format!("vertex indices below {}", vertices.len()),
-                ));
+                return Err(FaceError::Index(bad));
             }
             let [a, b, c] = face.map(|i| vertices[i as usize]);
             let area2 = (b - a).cross(c - a).length_squared();
             if !(area2 > 0.0 && area2.is_finite()) {
-                return Err(RenderError::invalid(
+                return Err(FaceError::ZeroArea);
+            }
+            Ok(Aabb::from_points([a, b, c]))
+        };
+        #[cfg(feature = "parallel")]
+        let bounds: Option<Vec<Aabb>> = {
+            use rayon::prelude::*;
+            faces.par_iter().map(|f| check(f).ok()).collect()
+        };
+        #[cfg(not(feature = "parallel"))]
+        let bounds: Option<Vec<Aabb>> = faces.iter().map(|f| check(f).ok()).collect();
+        let Some(bounds) = bounds else {
+            let (f, err) = faces
+                .iter()
+                .enumerate()
+                .find_map(|(f, face)| check(face).err().map(|e| (f, e)))
+                .expect("a face failed the check");
+            let face = faces[f];
+            return Err(match err {
+                FaceError::Index(bad) => RenderError::invalid(
+                    format!("faces[{f}]"),
+                    bad,
+                    format!("vertex indices below {}", vertices.len()),
+                ),
+                FaceError::ZeroArea => RenderError::invalid(
                     format!("faces[{f}]"),
                     format!("{face:?} (zero area)"),
                     "a triangle of non-zero area",
-                ));
-            }
-            tris.push([a, b, c]);
-        }
-        let bounds: Vec<Aabb> = tris.iter().map(|t| Aabb::from_points(*t)).collect();
-        let bvh = WideBvh::build(&bounds, |i| Prim::Triangle(tris[i as usize]));
+                ),
+            });
+        };
+        // The packets copy the vertices straight from the mesh.
+        let bvh = WideBvh::build(&bounds, |i| {
+            Prim::Triangle(faces[i as usize].map(|v| vertices[v as usize]))
+        });
         Ok(TriangleAccel { bvh })
     }
 

@@ -355,9 +355,7 @@ impl WideBvh {
     /// Build over primitives given by their bounds (`prim(i)` says what primitive `i` is). The binary
     /// SAH build runs in parallel (feature `parallel`); the collapse is one linear pass.
     pub fn build(bounds: &[Aabb], prim: impl Fn(u32) -> Prim + Sync) -> WideBvh {
-        let centroids: Vec<Vec3> = bounds.iter().map(Aabb::centroid).collect();
-        let bin = Bvh::build(bounds, &centroids);
-        drop(centroids);
+        let bin = Bvh::build(bounds);
         if bounds.is_empty() {
             return WideBvh::default();
         }
@@ -597,8 +595,10 @@ impl WideBvh {
                 .as_ptr()
                 .wrapping_add(child as usize)
                 .cast::<u8>();
-            prefetch(p);
-            prefetch(p.wrapping_add(64));
+            // Every cache line of the node: its six rows of boxes span all of them.
+            for line in 0..size_of::<Node>() / 64 {
+                prefetch(p.wrapping_add(64 * line));
+            }
         } else {
             let p = self
                 .packets
@@ -828,24 +828,21 @@ impl Collapse<'_> {
         at as u32
     }
 
-    /// Packets of the leaf for binary node `b`: (triangle packets, other packets).
+    /// Packets of the leaf for binary node `b`: (triangle packets, other packets). Two passes over
+    /// the leaf's slots (triangles, then the rest), four at a time, so nothing is allocated per leaf.
     fn leaf_packets(&self, w: &mut WideBvh, b: usize) -> (u32, u32) {
         let range = self.first[b] as usize..(self.first[b] + self.count[b]) as usize;
         let slots = &self.bin.prim_indices()[range.clone()];
-        let mut tris: Vec<(u32, [Vec3; 3])> = Vec::new();
-        let mut others: Vec<(u32, u32)> = Vec::new();
-        for (&id, &p) in slots.iter().zip(&self.ordered[range]) {
-            match p {
-                Prim::Triangle(v) => tris.push((id, v)),
-                Prim::Other(payload) => others.push((id, payload)),
-            }
-        }
-        let (nt, no) = (tris.len().div_ceil(4), others.len().div_ceil(4));
-        assert!(
-            nt < 1 << 16 && no < 1 << 15,
-            "leaf too large for its packet counts"
-        );
-        for chunk in tris.chunks(4) {
+        let prims = slots.iter().zip(&self.ordered[range]);
+        let (mut nt, mut no) = (0usize, 0usize);
+        let mut chunk = [(0u32, [Vec3::ZERO; 3]); 4];
+        let mut k = 0;
+        let tris = prims.clone().filter_map(|(&id, p)| match *p {
+            Prim::Triangle(v) => Some((id, v)),
+            Prim::Other(_) => None,
+        });
+        let mut flush = |chunk: &[(u32, [Vec3; 3])], w: &mut WideBvh| {
+            // A short last packet repeats its last triangle (same hit, same id).
             let mut p = Packet {
                 v: [[0.0; 4]; 9],
                 ids: [0; 4],
@@ -853,25 +850,55 @@ impl Collapse<'_> {
             for lane in 0..4 {
                 let (id, v) = chunk[lane.min(chunk.len() - 1)];
                 p.ids[lane] = id;
-                for (k, vert) in v.iter().enumerate() {
+                for (vk, vert) in v.iter().enumerate() {
                     for a in 0..3 {
-                        p.v[3 * k + a][lane] = vert[a];
+                        p.v[3 * vk + a][lane] = vert[a];
                     }
                 }
             }
             w.packets.push(p);
-        }
-        for chunk in others.chunks(4) {
-            let mut p = Packet {
-                v: [[0.0; 4]; 9],
-                ids: [NO_PRIM; 4],
-            };
-            for (lane, &(id, payload)) in chunk.iter().enumerate() {
-                p.ids[lane] = id;
-                p.v[0][lane] = f32::from_bits(payload);
+            nt += 1;
+        };
+        for t in tris {
+            chunk[k] = t;
+            k += 1;
+            if k == 4 {
+                flush(&chunk, w);
+                k = 0;
             }
-            w.packets.push(p);
         }
+        if k > 0 {
+            flush(&chunk[..k], w);
+            k = 0;
+        }
+        const EMPTY: Packet = Packet {
+            v: [[0.0; 4]; 9],
+            ids: [NO_PRIM; 4],
+        };
+        let mut p = EMPTY;
+        let others = prims.filter_map(|(&id, p)| match *p {
+            Prim::Other(payload) => Some((id, payload)),
+            Prim::Triangle(_) => None,
+        });
+        for (id, payload) in others {
+            p.ids[k] = id;
+            p.v[0][k] = f32::from_bits(payload);
+            k += 1;
+            if k == 4 {
+                w.packets.push(p);
+                p = EMPTY;
+                no += 1;
+                k = 0;
+            }
+        }
+        if k > 0 {
+            w.packets.push(p);
+            no += 1;
+        }
+        assert!(
+            nt < 1 << 16 && no < 1 << 15,
+            "leaf too large for its packet counts"
+        );
         (nt as u32, no as u32)
     }
 }
