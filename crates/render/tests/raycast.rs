@@ -100,6 +100,39 @@ fn t_is_in_units_of_the_direction_and_ties_go_to_the_lowest_face() {
 }
 
 #[test]
+fn the_first_bad_face_is_named_whatever_the_threads() {
+    // A grid of valid faces with two bad ones far apart: the faces are checked in parallel, but the
+    // error must name the first in face order, whichever check failed first.
+    let n = 200usize;
+    let v: Vec<Vec3> = (0..n * n)
+        .map(|i| Vec3::new((i % n) as f32, (i / n) as f32, 0.0))
+        .collect();
+    let mut f: Vec<[u32; 3]> = Vec::new();
+    for j in 0..n - 1 {
+        for i in 0..n - 1 {
+            let a = (j * n + i) as u32;
+            f.push([a, a + 1, a + n as u32]);
+        }
+    }
+    let (early, late) = (7_000, 30_000);
+    f[late] = [0, 1, (n * n) as u32];
+    f[early] = [5, 5, 6];
+    let e = TriangleAccel::new(&v, &f).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!("faces[{early}]")) && e.contains("zero area"),
+        "{e}"
+    );
+    f[early] = [5, 6, 5 + n as u32];
+    let e = TriangleAccel::new(&v, &f).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!("faces[{late}]")) && e.contains(&(n * n).to_string()),
+        "{e}"
+    );
+    f[late] = [0, 1, n as u32];
+    assert_eq!(TriangleAccel::new(&v, &f).unwrap().face_count(), f.len());
+}
+
+#[test]
 fn bad_meshes_are_errors_naming_the_element() {
     let v = [Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::new(2.0, 0.0, 0.0)];
     let e = TriangleAccel::new(&v, &[[0, 1, 7]])

@@ -597,6 +597,69 @@ mod tests {
     }
 
     #[test]
+    fn ids_survive_the_fourth_lane() {
+        // Every id round-trips, including those whose biased bits read as NaN, infinity or negative.
+        let b = Aabb::from_corners(Vec3::splat(-1.0), Vec3::ONE);
+        for id in [
+            0,
+            1,
+            ID_BIAS - 1,
+            ID_BIAS,
+            0x7F00_0000,
+            0x7F80_0000,
+            0x8000_0000,
+            u32::MAX - ID_BIAS,
+            u32::MAX,
+        ] {
+            let r = PrimRef::new(&b, id);
+            assert_eq!(r.id(), id);
+            // The fourth lane does not leak into the box or the centroid.
+            assert_eq!(r.b().aabb(), b);
+            assert_eq!(Vec3::from(r.c()), Vec3::ZERO);
+        }
+        // Ids below ~2·10⁹ read as normal floats (no denormal in the centroid sum).
+        for id in [0u32, 1, 1 << 20, 1 << 30, 0x7EFF_FFFF] {
+            assert!(PrimRef::new(&b, id).min.w.is_normal(), "{id}");
+        }
+    }
+
+    #[test]
+    fn simd_bins_are_the_scalar_bins() {
+        let specials = [
+            f32::NAN,
+            f32::NEG_INFINITY,
+            -1e30,
+            -0.5,
+            -0.0,
+            0.0,
+            0.999_999_9,
+            1.0,
+            3.5,
+            14.999_999,
+            15.0,
+            15.9,
+            16.0,
+            1e30,
+            f32::INFINITY,
+        ];
+        for nb in [4, 7, SAH_BINS] {
+            for &x in &specials {
+                for &y in &specials {
+                    let f = Vec3A::new(x, y, 2.0);
+                    let simd = clamp_bins(f, nb);
+                    assert_eq!(
+                        simd,
+                        [clamp_bin(x, nb), clamp_bin(y, nb), clamp_bin(2.0, nb)]
+                    );
+                    assert!(simd.iter().all(|&b| b < nb));
+                }
+                // The saturating conversion it replaced (NaN → 0).
+                assert_eq!(clamp_bin(x, nb), (x as usize).min(nb - 1), "{x}");
+            }
+        }
+    }
+
+    #[test]
     fn coincident_primitives_terminate() {
         let b = vec![Aabb::from_corners(Vec3::ZERO, Vec3::ONE); 1000];
         let bvh = Bvh::build(&b);

@@ -37,8 +37,9 @@ pub const LEAF_TRIANGLES: usize = 4;
 const STACK_SIZE: usize = (WIDTH - 1) * 64 + 1;
 /// Children per node: 8 (a multiple of the four SIMD lanes; 4 works too). With huge pages, 8 children
 /// measured 12 % faster than 4 against Embree at 1M triangles (fewer levels, so fewer dependent cache
-/// misses per ray). Each node's boxes are tested as two groups of four lanes. (An eight-lane AVX box
-/// test measured no faster: `rustc` would not inline it into the AVX2 core, so it cost a call.)
+/// misses per ray). The AVX2 and AVX-512 cores test a node's eight boxes in one 256-bit register (a
+/// macro expanded inside their `target_feature` functions, so it inlines); the scalar and SSE2 paths
+/// test them as two groups of four lanes, with the same operations per lane.
 pub const WIDTH: usize = 8;
 const FAR_SCALE: f32 = 1.0 + 2.0 * gamma(3);
 /// `meta` bit of a leaf child.
