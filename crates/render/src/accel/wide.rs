@@ -387,28 +387,25 @@ impl WideBvh {
         };
         #[cfg(not(feature = "parallel"))]
         let ordered: Vec<Prim> = slots.iter().map(|&id| prim(id)).collect();
+        let ctx = Collapse {
+            bin: &bin,
+            first: &first,
+            count: &count,
+            ordered: &ordered,
+        };
         // Exact room for the packets, and a bound on the nodes (one per binary node the collapse
         // opens a wide node at), allocated once on huge pages (see `pages`): no copy, no regrowth.
-        let is_leaf = |b: usize| bin.node(b).is_leaf() || count[b] as usize <= LEAF_TRIANGLES;
-        let leaf_packets = |b: usize| {
-            let range = first[b] as usize..(first[b] + count[b]) as usize;
-            let others = ordered[range]
-                .iter()
-                .filter(|p| matches!(p, Prim::Other(_)))
-                .count();
-            (count[b] as usize - others).div_ceil(4) + others.div_ceil(4)
-        };
         let (mut node_bound, mut packet_count) = (1, 0);
-        if is_leaf(0) {
-            packet_count = leaf_packets(0);
+        if ctx.is_leaf(0) {
+            packet_count = ctx.packet_count(0);
         } else {
-            for b in (0..n).filter(|&b| b != 1 && !is_leaf(b)) {
+            for b in (0..n).filter(|&b| b != 1 && !ctx.is_leaf(b)) {
                 node_bound += 1;
                 let c = bin.node(b).offset as usize;
                 packet_count += [c, c + 1]
                     .into_iter()
-                    .filter(|&c| is_leaf(c))
-                    .map(leaf_packets)
+                    .filter(|&c| ctx.is_leaf(c))
+                    .map(|c| ctx.packet_count(c))
                     .sum::<usize>();
             }
         }
@@ -418,13 +415,7 @@ impl WideBvh {
             bounds: bin.bounds(),
             prims: bounds.len(),
         };
-        let ctx = Collapse {
-            bin: &bin,
-            first: &first,
-            count: &count,
-            ordered: &ordered,
-        };
-        if bin.node(0).is_leaf() || count[0] as usize <= LEAF_TRIANGLES {
+        if ctx.is_leaf(0) {
             // A root that is a leaf: one wide node with one leaf child.
             w.nodes.push(Node::empty());
             w.set_child(0, 0, &ctx, 0);
@@ -442,8 +433,7 @@ impl WideBvh {
             self.nodes[node].b[a][lane] = bb.min[a];
             self.nodes[node].b[a + 3][lane] = bb.max[a];
         }
-        let leaf = ctx.bin.node(b).is_leaf() || ctx.count[b] as usize <= LEAF_TRIANGLES;
-        if leaf {
+        if ctx.is_leaf(b) {
             let start = self.packets.len() as u32;
             let (tri, other) = ctx.leaf_packets(self, b);
             self.nodes[node].child[lane] = start;
@@ -802,6 +792,20 @@ impl Collapse<'_> {
         self.bin.node(b).is_leaf() || self.count[b] as usize <= LEAF_TRIANGLES
     }
 
+    /// The slots of binary node `b`'s subtree.
+    fn range(&self, b: usize) -> std::ops::Range<usize> {
+        self.first[b] as usize..(self.first[b] + self.count[b]) as usize
+    }
+
+    /// Number of packets [`Collapse::leaf_packets`] writes for the leaf at binary node `b`.
+    fn packet_count(&self, b: usize) -> usize {
+        let others = self.ordered[self.range(b)]
+            .iter()
+            .filter(|p| matches!(p, Prim::Other(_)))
+            .count();
+        (self.count[b] as usize - others).div_ceil(4) + others.div_ceil(4)
+    }
+
     /// Wide node for the interior binary node `b`; returns its index.
     fn collapse(&self, w: &mut WideBvh, b: usize) -> u32 {
         let at = w.nodes.len();
@@ -832,7 +836,7 @@ impl Collapse<'_> {
     /// Packets of the leaf for binary node `b`: (triangle packets, other packets). Two passes over
     /// the leaf's slots (triangles, then the rest), four at a time, so nothing is allocated per leaf.
     fn leaf_packets(&self, w: &mut WideBvh, b: usize) -> (u32, u32) {
-        let range = self.first[b] as usize..(self.first[b] + self.count[b]) as usize;
+        let range = self.range(b);
         let slots = &self.bin.prim_indices()[range.clone()];
         let prims = slots.iter().zip(&self.ordered[range]);
         let (mut nt, mut no) = (0usize, 0usize);

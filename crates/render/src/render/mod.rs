@@ -451,22 +451,19 @@ impl<'a> RenderJob<'a> {
     /// Renders: the film of the crop and sample range, and what it cost.
     pub fn run(&self) -> Result<(Film, RenderStats), RenderError> {
         let (scene, integrator, mode) = (self.scene, self.integrator, self.mode);
-        // The particle tracer splats light paths instead of estimating camera rays.
-        if let Some(result) = integrator.render_particles(scene, &self.settings, mode) {
-            return result.map(|(mut film, stats)| {
-                film.set_spectral(mode == Mode::Spectral);
-                (film, stats)
-            });
-        }
         let spectral = mode == Mode::Spectral;
-        let (mut film, stats) = render_samples(
-            &scene.camera,
-            &self.settings,
-            spectral,
-            |ray, t_max, sampler, rays| {
-                integrator.radiance_in(mode, scene, ray, t_max, sampler, rays)
-            },
-        )?;
+        // The particle tracer splats light paths instead of estimating camera rays.
+        let (mut film, stats) = match integrator.render_particles(scene, &self.settings, mode) {
+            Some(result) => result?,
+            None => render_samples(
+                &scene.camera,
+                &self.settings,
+                spectral,
+                |ray, t_max, sampler, rays| {
+                    integrator.radiance_in(mode, scene, ray, t_max, sampler, rays)
+                },
+            )?,
+        };
         film.set_spectral(spectral);
         Ok((film, stats))
     }
